@@ -1,0 +1,42 @@
+//! Image pipeline benches: the fields (gradient → L, f, b) and the whole
+//! drawing, on the shared photographs (skipped if they are absent).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use fewlines::raster::{self, fields, gradient, load, ImageOptions};
+use std::path::Path;
+
+fn photo(name: &str, side: u32) -> Option<Vec<f32>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/images").join(name);
+    let img = image::open(path).ok()?;
+    let img = img.resize_exact(side, side, image::imageops::FilterType::Triangle);
+    Some(load::luminance(&img))
+}
+
+fn benches(c: &mut Criterion) {
+    let opts = ImageOptions::default();
+    for side in [512u32, 2048] {
+        let Some(lum) = photo("astronaut.png", side) else {
+            eprintln!("../shared/data/images/astronaut.png is absent; skipping");
+            return;
+        };
+        let s = side as usize;
+        let mut group = c.benchmark_group(format!("astronaut-{side}"));
+        group.sample_size(10);
+        group.bench_function("gradient", |b| b.iter(|| gradient::sobel(&lum, s, s)));
+        let grad = gradient::sobel(&lum, s, s);
+        group.bench_function("fields", |b| b.iter(|| fields::compute_fields(&grad, &opts.fields)));
+        group.bench_function("gradient+fields", |b| {
+            b.iter(|| fields::compute_fields(&gradient::sobel(&lum, s, s), &opts.fields))
+        });
+        group.bench_function("strokes", |b| {
+            b.iter(|| {
+                let stages = raster::run_stages(lum.clone(), s, s, &opts);
+                raster::drawing_from_stages(&stages, &opts)
+            })
+        });
+        group.finish();
+    }
+}
+
+criterion_group!(image_benches, benches);
+criterion_main!(image_benches);

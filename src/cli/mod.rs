@@ -1,0 +1,74 @@
+//! The command line: argument parsing and the commands. The only part of
+//! fewlines that prints.
+
+pub mod image;
+pub mod mesh;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Photographs and 3D meshes into editable, layered line drawings.
+#[derive(Parser, Debug)]
+#[command(name = "fewlines", version, about, long_about = None)]
+pub struct Cli {
+    /// What to draw.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Draw photographs: likelihood-function lines (image paper).
+    Image(image::ImageArgs),
+    /// Draw a triangle mesh (OBJ): suggestive feature lines (mesh paper).
+    Mesh(mesh::MeshArgs),
+}
+
+/// Parses the arguments, runs the command and returns the exit code:
+/// 0 on success, 1 on a failure while working, 2 on bad usage or input.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result = match &cli.command {
+        Command::Image(args) => image::run(args),
+        Command::Mesh(args) => mesh::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("fewlines: {}", one_line(&e));
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}
+
+/// The exit code for an error: 2 when the input or the usage is to blame.
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    match e.downcast_ref::<fewlines::Error>() {
+        Some(err) if err.is_bad_input() => 2,
+        Some(_) => 1,
+        None if e.downcast_ref::<UsageError>().is_some() => 2,
+        None => 1,
+    }
+}
+
+/// An error in how the command was called (exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// The error and its causes on one line.
+pub fn one_line(e: &anyhow::Error) -> String {
+    let text = e
+        .chain()
+        .map(|c| c.to_string())
+        .collect::<Vec<_>>()
+        .join(": ");
+    text.replace('\n', " ")
+}

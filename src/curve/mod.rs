@@ -1,0 +1,10 @@
+//! Centre curves: Catmull-Rom splines through sampled stroke points (image
+//! paper §5.1), uniform B-splines of order m (mesh paper §3.4), and the point
+//! sampling of eq. (11).
+
+pub mod bspline;
+pub mod catmull_rom;
+pub mod sampling;
+
+pub use bspline::uniform_bspline;
+pub use catmull_rom::catmull_rom;

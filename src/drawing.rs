@@ -1,0 +1,140 @@
+//! The one middle form: every input becomes a [`Drawing`] of [`Stroke`]s, and
+//! every writer reads only that.
+
+use kurbo::{BezPath, Point};
+use serde::Serialize;
+
+/// What kind of feature a stroke depicts. Each kind gets its own sub-group in
+/// the SVG `lines` layer, in the order of [`LineKind::ALL`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LineKind {
+    /// A ridge of the image likelihood function (image paper §4).
+    Image,
+    /// Mesh edge between a front- and a back-facing triangle (mesh paper §3.1).
+    Silhouette,
+    /// Mesh edge with only one incident triangle.
+    Boundary,
+    /// Mesh edge between two front faces whose normals meet at an angle in range.
+    Crease,
+    /// Mesh edge whose two vertices are both convex.
+    Cap,
+    /// Mesh edge whose two vertices are both concave.
+    Pit,
+}
+
+impl LineKind {
+    /// Every kind, in layer order.
+    pub const ALL: [LineKind; 6] = [
+        LineKind::Image,
+        LineKind::Silhouette,
+        LineKind::Boundary,
+        LineKind::Crease,
+        LineKind::Cap,
+        LineKind::Pit,
+    ];
+
+    /// The lower-case name used for SVG group labels and ids.
+    pub fn name(self) -> &'static str {
+        match self {
+            LineKind::Image => "image",
+            LineKind::Silhouette => "silhouette",
+            LineKind::Boundary => "boundary",
+            LineKind::Crease => "crease",
+            LineKind::Cap => "cap",
+            LineKind::Pit => "pit",
+        }
+    }
+}
+
+/// The attributes a stroke was judged by, written as `data-*` attributes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StrokeAttributes {
+    /// Mean normalised feature scale over the stroke's points (image paper §5.2).
+    pub feature_scale: Option<f32>,
+    /// Mean normalised blurriness over the stroke's points (image paper §5.3).
+    pub blurriness: Option<f32>,
+    /// Mean curvature measure |w| over the chain (mesh paper §3.3).
+    pub curvature: Option<f32>,
+}
+
+/// One line of the drawing: a smooth centre curve with a width and opacity.
+#[derive(Clone, Debug)]
+pub struct Stroke {
+    /// What the stroke depicts.
+    pub kind: LineKind,
+    /// The points the stroke was extracted along, in canvas coordinates
+    /// (pixel (i, j) covers [i, i+1]×[j, j+1]).
+    pub points: Vec<Point>,
+    /// Relative width 0..1 along the curve (the brush's pressure profile):
+    /// `profile[k]` holds at curve parameter u = k / (len − 1), where u runs
+    /// uniformly over the Bézier segments of `curve` (segment index + local t,
+    /// divided by the segment count). Empty means 1 everywhere.
+    pub profile: Vec<f32>,
+    /// The smooth centre line (Catmull-Rom or B-spline) as cubic Béziers.
+    pub curve: BezPath,
+    /// Whether the centre line is a closed loop.
+    pub closed: bool,
+    /// Full stroke width in canvas units at weight 1.
+    pub width: f64,
+    /// Opacity 0..1 of the whole stroke.
+    pub opacity: f64,
+    /// False for occluded mesh lines (drawn only in the `hidden` layer).
+    pub visible: bool,
+    /// What the stroke was judged by.
+    pub attributes: StrokeAttributes,
+}
+
+/// Where a drawing came from and every parameter that made it, so a written
+/// SVG can be re-run exactly. Serialised as JSON into the SVG `<metadata>`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Provenance {
+    /// The program and version that made the drawing.
+    pub generator: String,
+    /// "image" or "mesh".
+    pub input_kind: String,
+    /// The input file as given on the command line.
+    pub source: String,
+    /// Every parameter, by its long option name.
+    pub parameters: serde_json::Value,
+    /// The random seed (mesh chaining); 0 where nothing is random.
+    pub seed: u64,
+}
+
+/// The background the `source` layer shows for tracing and re-runs.
+#[derive(Clone, Debug)]
+pub enum SourceImage {
+    /// An encoded image file, embedded as a data URL.
+    Encoded {
+        /// MIME type, `image/png` or `image/jpeg`.
+        mime: &'static str,
+        /// The encoded bytes.
+        bytes: Vec<u8>,
+    },
+    /// No source to embed.
+    None,
+}
+
+/// A whole line drawing on a canvas of `width`×`height` pixels.
+#[derive(Clone, Debug)]
+pub struct Drawing {
+    /// Canvas width in pixels.
+    pub width: u32,
+    /// Canvas height in pixels.
+    pub height: u32,
+    /// Every stroke, in drawing order.
+    pub strokes: Vec<Stroke>,
+    /// The image shown in the hidden `source` layer.
+    pub source: SourceImage,
+    /// How the drawing was made.
+    pub provenance: Provenance,
+}
+
+impl Drawing {
+    /// Strokes of one kind, visible or not, in drawing order.
+    pub fn strokes_of(&self, kind: LineKind, visible: bool) -> impl Iterator<Item = &Stroke> {
+        self.strokes
+            .iter()
+            .filter(move |s| s.kind == kind && s.visible == visible)
+    }
+}

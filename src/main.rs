@@ -1,0 +1,7 @@
+//! The `fewlines` binary.
+
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    cli::main()
+}

@@ -1,0 +1,271 @@
+//! The per-pixel fields of the image paper: fitting errors at two kernel
+//! sizes, blurriness (eq. (6)), the composed likelihood (eqs. (7)–(9)) and
+//! feature scale (eq. (10)), each normalised to [0, 1] by its actual minimum
+//! and maximum (§8).
+
+use super::fit::{fit_two, Disk, FitScratch};
+use super::gradient::Gradient;
+use super::likelihood::{splat, Accumulator};
+use rayon::prelude::*;
+
+/// β of eq. (6), which scales the small fitting errors into [0, 1].
+pub const BETA: f32 = 3.5;
+
+/// κ, the gain inside the arctan of eq. (10). The text takes
+/// f'_i = arctan(E(p_i, h_b) − E(p_i, h_d)) and says f'_i lies in [−1, 1],
+/// which arctan alone does not give; we read it as
+/// f'_i = (2/π) · arctan(κ · (E_b − E_d)), which lands in (−1, 1) for any
+/// difference. Differences between neighbouring kernels are typically within
+/// ±0.1, and κ = 10 maps ±0.1 to f' = ±0.5, keeping the arctan's
+/// suppression of extremes while using the range.
+pub const FEATURE_SCALE_GAIN: f32 = 10.0;
+
+/// Rows of pixels per parallel work item. Fixed, so that summation order,
+/// and hence every output bit, is the same for any number of threads.
+const BAND_ROWS: usize = 16;
+
+/// Kernel radii of the two-level processing (§4.3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldParams {
+    /// h_d, the small kernel radius (default 3).
+    pub small_kernel: f32,
+    /// h_b, the large kernel radius (default 7).
+    pub large_kernel: f32,
+}
+
+impl Default for FieldParams {
+    fn default() -> Self {
+        FieldParams {
+            small_kernel: 3.0,
+            large_kernel: 7.0,
+        }
+    }
+}
+
+/// The fields over an image, row-major, `width`×`height`.
+#[derive(Clone, Debug)]
+pub struct Fields {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// Global likelihood L of eq. (9), normalised to [0, 1].
+    pub likelihood: Vec<f32>,
+    /// Blurriness b of eq. (6) (clamped), normalised to [0, 1].
+    pub blurriness: Vec<f32>,
+    /// Feature scale f of eq. (10), normalised to [0, 1].
+    pub feature_scale: Vec<f32>,
+    /// Fitting error E(p, h_d) of eq. (1); 0 where no line could be fitted.
+    pub error_small: Vec<f32>,
+    /// Fitting error E(p, h_b) of eq. (1); 0 where no line could be fitted.
+    pub error_large: Vec<f32>,
+}
+
+/// eq. (6): b = β (E_d + w E_b) with w = E_d, clamped to [0, 1].
+pub fn blurriness(e_small: f32, e_large: f32) -> f32 {
+    (BETA * (e_small + e_small * e_large)).clamp(0.0, 1.0)
+}
+
+/// eq. (10): f = (1 − f')/2 with f' = (2/π) arctan(κ (E_b − E_d)); see
+/// [`FEATURE_SCALE_GAIN`] for the reading of f'.
+pub fn feature_scale(e_small: f32, e_large: f32) -> f32 {
+    let f_prime = std::f32::consts::FRAC_2_PI * (FEATURE_SCALE_GAIN * (e_large - e_small)).atan();
+    0.5 * (1.0 - f_prime)
+}
+
+/// Computes every field of `grad` with the two kernels of `params`.
+///
+/// Each pixel p_i is fitted at h_d and h_b; its local likelihoods are added to
+/// L with the weights of eqs. (7)–(9):
+/// L(x) = Σ_i ((1 − b_i) ĝ_i (1 − E_d) L_i(x, h_d) + b_i ĝ_i (1 − E_b) L_i(x, h_b)) / h_b².
+/// Pixels with ĝ_i = 0 have no fitted line (every weight of eq. (2) is 0) and
+/// add nothing; their E is taken as 0.
+pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
+    let (w, h) = (grad.width, grad.height);
+    let (hd, hb) = (params.small_kernel, params.large_kernel);
+    let small = Disk::new(hd);
+    let large = Disk::new(hb);
+    // A splat reaches at most |c_i| + h ≤ 2h rows from its pixel.
+    let margin = (2.0 * hb).ceil() as i32 + 1;
+    let bands: Vec<usize> = (0..h.div_ceil(BAND_ROWS)).collect();
+    let inv_hb2 = 1.0 / (hb * hb);
+
+    struct Band {
+        y0: i32,
+        acc: Vec<f32>,
+        rows: i32,
+        e_small: Vec<f32>,
+        e_large: Vec<f32>,
+    }
+
+    let results: Vec<Band> = bands
+        .par_iter()
+        .map(|&band| {
+            let by0 = band * BAND_ROWS;
+            let by1 = (by0 + BAND_ROWS).min(h);
+            let y0 = by0 as i32 - margin;
+            let rows = (by1 - by0) as i32 + 2 * margin;
+            let mut acc = vec![0.0f32; rows as usize * w];
+            let mut e_small = vec![0.0f32; (by1 - by0) * w];
+            let mut e_large = vec![0.0f32; (by1 - by0) * w];
+            let mut fit_scratch = FitScratch::default();
+            let mut accum = Accumulator {
+                values: &mut acc,
+                width: w,
+                y0,
+                rows,
+                image_height: h as i32,
+            };
+            for y in by0..by1 {
+                for x in 0..w {
+                    let i = y * w + x;
+                    let g = grad.mag[i];
+                    if g == 0.0 {
+                        continue;
+                    }
+                    let (fd, fb) = fit_two(grad, x, y, &small, &large, &mut fit_scratch);
+                    let ed = fd.map_or(0.0, |f| f.error);
+                    let eb = fb.map_or(0.0, |f| f.error);
+                    let local = (y - by0) * w + x;
+                    e_small[local] = ed;
+                    e_large[local] = eb;
+                    let b = blurriness(ed, eb);
+                    if let Some(fit) = fd {
+                        let weight = (1.0 - b) * g * (1.0 - ed) * inv_hb2; // eqs. (7), (9)
+                        if weight > 0.0 {
+                            splat(&mut accum, x, y, &fit, hd, weight);
+                        }
+                    }
+                    if let Some(fit) = fb {
+                        let weight = b * g * (1.0 - eb) * inv_hb2; // eqs. (8), (9)
+                        if weight > 0.0 {
+                            splat(&mut accum, x, y, &fit, hb, weight);
+                        }
+                    }
+                }
+            }
+            Band {
+                y0,
+                acc,
+                rows,
+                e_small,
+                e_large,
+            }
+        })
+        .collect();
+
+    let mut likelihood = vec![0.0f32; w * h];
+    let mut error_small = Vec::with_capacity(w * h);
+    let mut error_large = Vec::with_capacity(w * h);
+    for band in results {
+        for r in 0..band.rows {
+            let y = band.y0 + r;
+            if y < 0 || y >= h as i32 {
+                continue;
+            }
+            let dst = &mut likelihood[y as usize * w..(y as usize + 1) * w];
+            let src = &band.acc[r as usize * w..(r as usize + 1) * w];
+            for (d, s) in dst.iter_mut().zip(src) {
+                *d += s;
+            }
+        }
+        error_small.extend_from_slice(&band.e_small);
+        error_large.extend_from_slice(&band.e_large);
+    }
+    let mut blur: Vec<f32> = error_small
+        .par_iter()
+        .zip(&error_large)
+        .map(|(&ed, &eb)| blurriness(ed, eb))
+        .collect();
+    let mut scale: Vec<f32> = error_small
+        .par_iter()
+        .zip(&error_large)
+        .map(|(&ed, &eb)| feature_scale(ed, eb))
+        .collect();
+    normalise(&mut likelihood);
+    normalise(&mut blur);
+    normalise(&mut scale);
+    Fields {
+        width: w,
+        height: h,
+        likelihood,
+        blurriness: blur,
+        feature_scale: scale,
+        error_small,
+        error_large,
+    }
+}
+
+/// Maps `values` onto [0, 1] by their actual minimum and maximum (§8); a
+/// constant field becomes all zeros.
+pub fn normalise(values: &mut [f32]) {
+    let (lo, hi) = values
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let span = hi - lo;
+    if !(span > 0.0) {
+        values.iter_mut().for_each(|v| *v = 0.0);
+        return;
+    }
+    let inv = 1.0 / span;
+    values.par_iter_mut().for_each(|v| *v = (*v - lo) * inv);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::gradient::sobel;
+    use super::*;
+
+    #[test]
+    fn blurriness_grows_with_error_and_is_clamped() {
+        assert_eq!(blurriness(0.0, 0.5), 0.0);
+        assert!(blurriness(0.05, 0.05) < blurriness(0.1, 0.05));
+        assert_eq!(blurriness(0.5, 0.5), 1.0);
+    }
+
+    #[test]
+    fn feature_scale_stays_in_range_and_ranks_small_below_large() {
+        for &(ed, eb) in &[(0.0, 1.0), (1.0, 0.0), (0.2, 0.2), (0.03, 0.25)] {
+            let f = feature_scale(ed, eb);
+            assert!((0.0..=1.0).contains(&f), "{f}");
+        }
+        // Small features: the error grows with the kernel. Large: it shrinks.
+        assert!(feature_scale(0.02, 0.12) < feature_scale(0.03, 0.01));
+        assert!((feature_scale(0.1, 0.1) - 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn normalise_spans_zero_to_one() {
+        let mut v = vec![2.0, 4.0, 3.0];
+        normalise(&mut v);
+        assert_eq!(v, vec![0.0, 1.0, 0.5]);
+        let mut flat = vec![7.0; 3];
+        normalise(&mut flat);
+        assert_eq!(flat, vec![0.0; 3]);
+    }
+
+    #[test]
+    fn likelihood_peaks_on_an_edge() {
+        let (w, h) = (40, 40);
+        let lum: Vec<f32> = (0..w * h).map(|i| if i % w >= 20 { 0.9 } else { 0.1 }).collect();
+        let f = compute_fields(&sobel(&lum, w, h), &FieldParams::default());
+        let row = 20 * w;
+        let best = (0..w).max_by(|&a, &b| f.likelihood[row + a].total_cmp(&f.likelihood[row + b]));
+        assert!(matches!(best, Some(19) | Some(20)), "{best:?}");
+        assert_eq!(f.likelihood[row + 5], 0.0);
+        assert!(f.likelihood.iter().all(|v| (0.0..=1.0).contains(v)));
+    }
+
+    #[test]
+    fn result_does_not_depend_on_thread_count() {
+        let (w, h) = (48, 70);
+        let lum: Vec<f32> = (0..w * h)
+            .map(|i| (((i % w) as f32 * 0.3).sin() + ((i / w) as f32 * 0.2).cos()) * 0.25 + 0.5)
+            .collect();
+        let g = sobel(&lum, w, h);
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let a = one.install(|| compute_fields(&g, &FieldParams::default()));
+        let b = compute_fields(&g, &FieldParams::default());
+        assert_eq!(a.likelihood, b.likelihood);
+    }
+}

@@ -1,0 +1,135 @@
+//! Local likelihood functions L_i (eq. (3)) splatted over the anisotropic
+//! kernel K'_i, for accumulation into the global likelihood (eqs. (4), (9)).
+
+use super::fit::LineFit;
+
+/// The uniform cubic B-spline basis function, support [−2, 2], peak 2/3.
+pub fn cubic_bspline(t: f32) -> f32 {
+    let t = t.abs();
+    if t < 1.0 {
+        2.0 / 3.0 - t * t + 0.5 * t * t * t
+    } else if t < 2.0 {
+        let u = 2.0 - t;
+        u * u * u / 6.0
+    } else {
+        0.0
+    }
+}
+
+/// φ_i: the kernel over the ellipse K'_i, 1 at its centre, falling along a
+/// uniform cubic B-spline to 0 on its boundary. `r` is the elliptical radius
+/// (1 on the boundary); the spline's support [0, 2) is mapped onto [0, 1).
+pub fn phi(r: f32) -> f32 {
+    1.5 * cubic_bspline(2.0 * r)
+}
+
+/// A window of an accumulation buffer: `width` columns (the image's) and the
+/// rows `y0 ..` of the image that it holds.
+pub struct Accumulator<'a> {
+    /// Row-major values.
+    pub values: &'a mut [f32],
+    /// Image width.
+    pub width: usize,
+    /// First image row held.
+    pub y0: i32,
+    /// Number of rows held.
+    pub rows: i32,
+    /// Image height, to clip at the bottom edge.
+    pub image_height: i32,
+}
+
+/// Adds `weight` · L_i(x, h) of eq. (3) to every pixel x inside K'_i of the
+/// pixel (px, py):
+/// L_i(x, h) = φ_i(x − c_i) · (h² − ((x − c_i)·n_i)²) / h².
+/// The ellipse has the long radius h along the line and the short radius of
+/// `fit` along n_i; pixel centres are sampled.
+pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32, weight: f32) {
+    let [nx, ny] = fit.normal;
+    let (tx, ty) = (-ny, nx);
+    let s = fit.short_radius;
+    let cx = px as f32 + fit.centre[0];
+    let cy = py as f32 + fit.centre[1];
+    let ey = (h * h * ty * ty + s * s * ny * ny).sqrt();
+    let y0 = ((cy - ey).ceil() as i32).max(acc.y0).max(0);
+    let y1 = ((cy + ey).floor() as i32)
+        .min(acc.y0 + acc.rows - 1)
+        .min(acc.image_height - 1);
+    let (inv_h2, inv_s2) = (1.0 / (h * h), 1.0 / (s * s));
+    // r² = (u/h)² + (v/s)² = a·dx² + 2b·dx + c along a row; the row's pixels
+    // inside the ellipse are those where that is below 1.
+    let a = tx * tx * inv_h2 + nx * nx * inv_s2;
+    let b_per_dy = tx * ty * inv_h2 + nx * ny * inv_s2;
+    let c_per_dy2 = ty * ty * inv_h2 + ny * ny * inv_s2;
+    let last_x = acc.width as i32 - 1;
+    for y in y0..=y1 {
+        let dy = y as f32 - cy;
+        let b = b_per_dy * dy;
+        let c = c_per_dy2 * dy * dy;
+        let disc = b * b - a * (c - 1.0);
+        if disc <= 0.0 {
+            continue;
+        }
+        let root = disc.sqrt();
+        let x0 = ((cx + (-b - root) / a).ceil() as i32).max(0);
+        let x1 = ((cx + (-b + root) / a).floor() as i32).min(last_x);
+        if x0 > x1 {
+            continue;
+        }
+        let row = (y - acc.y0) as usize * acc.width;
+        let out = &mut acc.values[row + x0 as usize..=row + x1 as usize];
+        let (uy, vy) = (dy * ty, dy * ny);
+        let mut dx = x0 as f32 - cx;
+        for value in out.iter_mut() {
+            let u = dx * tx + uy;
+            let v = dx * nx + vy;
+            let r2 = u * u * inv_h2 + v * v * inv_s2;
+            if r2 < 1.0 {
+                let li = phi(r2.sqrt()) * (1.0 - v * v * inv_h2); // eq. (3)
+                *value += weight * li;
+            }
+            dx += 1.0;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernel_peaks_at_centre_and_vanishes_on_boundary() {
+        assert!((phi(0.0) - 1.0).abs() < 1e-6);
+        assert!(phi(0.5) < phi(0.25));
+        assert_eq!(phi(1.0), 0.0);
+        assert_eq!(phi(1.5), 0.0);
+        // The B-spline basis is a partition of unity.
+        let sum: f32 = (-3..=3).map(|k| cubic_bspline(0.3 + k as f32)).sum();
+        assert!((sum - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn splat_is_elongated_along_the_line() {
+        let (w, h) = (31usize, 31usize);
+        let mut buf = vec![0.0; w * h];
+        let mut acc = Accumulator {
+            values: &mut buf,
+            width: w,
+            y0: 0,
+            rows: h as i32,
+            image_height: h as i32,
+        };
+        // Normal along x: the line runs vertically through (15, 15).
+        let fit = LineFit {
+            error: 0.0,
+            normal: [1.0, 0.0],
+            centre: [0.0, 0.0],
+            short_radius: 2.0,
+        };
+        splat(&mut acc, 15, 15, &fit, 7.0, 1.0);
+        let at = |x: usize, y: usize| buf[y * w + x];
+        assert!((at(15, 15) - 1.0).abs() < 1e-6);
+        assert!(at(15, 20) > 0.0, "reaches 5 px along the line");
+        assert_eq!(at(17, 15), 0.0, "stops at the short radius across it");
+        assert!(at(15, 18) > at(16, 15));
+    }
+}

@@ -1,0 +1,173 @@
+//! Image paper ("User-Guidable Abstract Line Drawing of 2D Images"): a
+//! photograph becomes strokes along the ridges of a likelihood function.
+//!
+//! Data flows one way: luminance → [`gradient`] → [`fields`] (line fits,
+//! likelihood, blurriness, feature scale) → [`ridge`] → [`cluster`] →
+//! [`extract`] → [`strokes`] → a [`Drawing`].
+
+pub mod cluster;
+pub mod cost;
+pub mod debug;
+pub mod extract;
+pub mod fields;
+pub mod fit;
+pub mod gradient;
+pub mod likelihood;
+pub mod load;
+pub mod ridge;
+pub mod strokes;
+
+use crate::{Drawing, Provenance, Result, SourceImage};
+use cluster::{ClusterParams, Cluster};
+use extract::{PixelPath, Scratch};
+use fields::{FieldParams, Fields};
+use gradient::Gradient;
+use image::DynamicImage;
+use ridge::Ridges;
+use std::path::Path;
+use strokes::StrokeParams;
+
+pub use load::{load_image, ImageLimits};
+
+/// Every parameter of the image pipeline, with the paper's defaults.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImageOptions {
+    /// Kernel radii h_d and h_b.
+    pub fields: FieldParams,
+    /// T_h: ridge pixels that seed clusters (default 0.1).
+    pub ridge_high: f32,
+    /// T_l: ridge pixels at or below this end a trace (default 0).
+    pub ridge_low: f32,
+    /// Stroke length, detail, focus and width parameters.
+    pub strokes: StrokeParams,
+    /// Extract the rest of a cluster after its main stroke (default true).
+    pub branches: bool,
+    /// Size limits for decoding untrusted files.
+    pub limits: ImageLimits,
+}
+
+impl Default for ImageOptions {
+    fn default() -> Self {
+        ImageOptions {
+            fields: FieldParams::default(),
+            ridge_high: 0.1,
+            ridge_low: 0.0,
+            strokes: StrokeParams::default(),
+            branches: true,
+            limits: ImageLimits::default(),
+        }
+    }
+}
+
+impl ImageOptions {
+    /// The parameters as JSON, by their long option names, for provenance.
+    pub fn to_json(&self) -> serde_json::Value {
+        let s = &self.strokes;
+        serde_json::json!({
+            "small-kernel": self.fields.small_kernel,
+            "large-kernel": self.fields.large_kernel,
+            "ridge-high": self.ridge_high,
+            "ridge-low": self.ridge_low,
+            "min-length": s.min_length,
+            "detail": [s.detail_low, s.detail_high],
+            "focus": [s.focus_low, s.focus_high],
+            "line-width": [s.min_width, s.max_width],
+            "keep-details": s.keep_details,
+            "branches": self.branches,
+        })
+    }
+
+    fn cluster_params(&self) -> ClusterParams {
+        ClusterParams {
+            high: self.ridge_high,
+            low: self.ridge_low,
+            bridge_radius: self.fields.large_kernel,
+            bridge_cost: self.fields.large_kernel,
+        }
+    }
+}
+
+/// Every intermediate result of the pipeline, for debugging and tests.
+pub struct Stages {
+    /// Luminance in [0, 1].
+    pub luminance: Vec<f32>,
+    /// Gradient directions and magnitudes.
+    pub gradient: Gradient,
+    /// Likelihood, blurriness, feature scale and fitting errors.
+    pub fields: Fields,
+    /// Ridge pixels of the likelihood.
+    pub ridges: Ridges,
+    /// Ridge pixel clusters.
+    pub clusters: Vec<Cluster>,
+    /// The pixel paths extracted from the clusters.
+    pub paths: Vec<PixelPath>,
+}
+
+/// Runs the pipeline on a luminance image up to the extracted paths.
+pub fn run_stages(luminance: Vec<f32>, width: usize, height: usize, opts: &ImageOptions) -> Stages {
+    let gradient = gradient::sobel(&luminance, width, height);
+    run_from_gradient(luminance, gradient, opts)
+}
+
+/// Runs the pipeline from a (possibly guided) gradient.
+pub fn run_from_gradient(luminance: Vec<f32>, gradient: Gradient, opts: &ImageOptions) -> Stages {
+    let (width, height) = (gradient.width, gradient.height);
+    let fields = fields::compute_fields(&gradient, &opts.fields);
+    let ridges = ridge::find_ridges(&fields.likelihood, width, height, opts.ridge_low);
+    let clusters = cluster::cluster_ridges(&ridges, &fields.likelihood, &opts.cluster_params());
+    let mut scratch = Scratch::new(width * height);
+    let min_pixels = opts.strokes.min_length.ceil() as usize;
+    let paths = clusters
+        .iter()
+        .flat_map(|c| extract::extract_strokes(c, &ridges, opts.branches, min_pixels, &mut scratch))
+        .collect();
+    Stages {
+        luminance,
+        gradient,
+        fields,
+        ridges,
+        clusters,
+        paths,
+    }
+}
+
+/// The strokes of a finished pipeline run, as a drawing with no source and
+/// default provenance.
+pub fn drawing_from_stages(stages: &Stages, opts: &ImageOptions) -> Drawing {
+    let strokes = stages
+        .paths
+        .iter()
+        .filter_map(|p| strokes::build_stroke(p, &stages.ridges, &stages.fields, &opts.strokes))
+        .collect();
+    Drawing {
+        width: stages.gradient.width as u32,
+        height: stages.gradient.height as u32,
+        strokes,
+        source: SourceImage::None,
+        provenance: Provenance {
+            generator: format!("fewlines {}", env!("CARGO_PKG_VERSION")),
+            input_kind: "image".into(),
+            source: String::new(),
+            parameters: opts.to_json(),
+            seed: 0,
+        },
+    }
+}
+
+/// Draws a decoded image (no source embedded).
+pub fn draw_image(image: &DynamicImage, opts: &ImageOptions) -> Drawing {
+    let (w, h) = (image.width() as usize, image.height() as usize);
+    let stages = run_stages(load::luminance(image), w, h, opts);
+    drawing_from_stages(&stages, opts)
+}
+
+/// Reads, checks and draws an image file, embedding it as the source.
+pub fn draw_image_file(path: &Path, opts: &ImageOptions) -> Result<(Drawing, Stages)> {
+    let loaded = load_image(path, &opts.limits)?;
+    let (w, h) = (loaded.image.width() as usize, loaded.image.height() as usize);
+    let stages = run_stages(load::luminance(&loaded.image), w, h, opts);
+    let mut drawing = drawing_from_stages(&stages, opts);
+    drawing.source = loaded.source;
+    drawing.provenance.source = path.display().to_string();
+    Ok((drawing, stages))
+}

@@ -1,0 +1,120 @@
+//! Ridge pixels of the global likelihood: local maxima of L across the line
+//! direction (§4.2.1).
+
+use rayon::prelude::*;
+
+/// The ridge pixels of a likelihood field and their directions.
+#[derive(Clone, Debug)]
+pub struct Ridges {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// Whether each pixel is a ridge pixel.
+    pub is_ridge: Vec<bool>,
+    /// Unit normal across the ridge at each ridge pixel ((0, 0) elsewhere).
+    pub normal: Vec<[f32; 2]>,
+    /// Sub-pixel offset of the ridge crest along `normal`, in [−0.5, 0.5].
+    pub offset: Vec<f32>,
+}
+
+/// Finds ridge pixels of `l` with L > `low` (T_l). The direction across the
+/// ridge is the eigenvector of the most negative eigenvalue of L's Hessian
+/// (central differences); a pixel is a ridge pixel where that eigenvalue is
+/// negative and L there is at least L one pixel away on either side along
+/// the normal (bilinear samples), strictly more on one side, so a crest that
+/// falls between two pixels marks only one of them.
+pub fn find_ridges(l: &[f32], width: usize, height: usize, low: f32) -> Ridges {
+    let at = |x: isize, y: isize| -> f32 {
+        let x = x.clamp(0, width as isize - 1) as usize;
+        let y = y.clamp(0, height as isize - 1) as usize;
+        l[y * width + x]
+    };
+    let sample = |x: f32, y: f32| -> f32 {
+        let (fx, fy) = (x.floor(), y.floor());
+        let (ax, ay) = (x - fx, y - fy);
+        let (ix, iy) = (fx as isize, fy as isize);
+        let top = at(ix, iy) * (1.0 - ax) + at(ix + 1, iy) * ax;
+        let bottom = at(ix, iy + 1) * (1.0 - ax) + at(ix + 1, iy + 1) * ax;
+        top * (1.0 - ay) + bottom * ay
+    };
+    let per_pixel: Vec<(bool, [f32; 2], f32)> = (0..width * height)
+        .into_par_iter()
+        .map(|i| {
+            let v = l[i];
+            if v <= low || v <= 0.0 {
+                return (false, [0.0, 0.0], 0.0);
+            }
+            let (x, y) = ((i % width) as isize, (i / width) as isize);
+            let lxx = at(x + 1, y) - 2.0 * v + at(x - 1, y);
+            let lyy = at(x, y + 1) - 2.0 * v + at(x, y - 1);
+            let lxy = 0.25 * (at(x + 1, y + 1) - at(x + 1, y - 1) - at(x - 1, y + 1) + at(x - 1, y - 1));
+            // Most negative eigenvalue = smallest eigenvalue of the Hessian.
+            let (lambda, n) = super::fit::smallest_eigen(lxx, lxy, lyy);
+            if lambda >= 0.0 {
+                return (false, [0.0, 0.0], 0.0);
+            }
+            let (xf, yf) = (x as f32, y as f32);
+            let ahead = sample(xf + n[0], yf + n[1]);
+            let behind = sample(xf - n[0], yf - n[1]);
+            let is_max = v >= ahead && v >= behind && (v > ahead || v > behind);
+            if !is_max {
+                return (false, [0.0, 0.0], 0.0);
+            }
+            // Parabola through (−1, behind), (0, v), (1, ahead).
+            let curv = ahead - 2.0 * v + behind;
+            let offset = if curv < 0.0 {
+                (0.5 * (behind - ahead) / curv).clamp(-0.5, 0.5)
+            } else {
+                0.0
+            };
+            (true, n, offset)
+        })
+        .collect();
+    let mut ridges = Ridges {
+        width,
+        height,
+        is_ridge: Vec::with_capacity(width * height),
+        normal: Vec::with_capacity(width * height),
+        offset: Vec::with_capacity(width * height),
+    };
+    for (r, n, o) in per_pixel {
+        ridges.is_ridge.push(r);
+        ridges.normal.push(n);
+        ridges.offset.push(o);
+    }
+    ridges
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ridge_of_a_gaussian_ridge_line_is_one_pixel_wide() {
+        let (w, h) = (20, 20);
+        // A ridge along y = 10.3: the crest lies between rows 10 and 11.
+        let l: Vec<f32> = (0..w * h)
+            .map(|i| {
+                let d = (i / w) as f32 - 10.3;
+                (-d * d / 4.0).exp()
+            })
+            .collect();
+        let r = find_ridges(&l, w, h, 0.0);
+        for x in 2..18 {
+            let col: Vec<usize> = (0..h).filter(|&y| r.is_ridge[y * w + x]).collect();
+            assert_eq!(col, vec![10], "column {x}");
+            let i = 10 * w + x;
+            assert!(r.normal[i][1].abs() > 0.99);
+            // The crest is 0.3 px past row 10 along the normal.
+            let along = r.offset[i] * r.normal[i][1];
+            assert!((along - 0.3).abs() < 0.1, "{along}");
+        }
+    }
+
+    #[test]
+    fn flat_field_has_no_ridges() {
+        let r = find_ridges(&[0.5; 64], 8, 8, 0.0);
+        assert!(r.is_ridge.iter().all(|&b| !b));
+    }
+}

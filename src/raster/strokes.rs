@@ -1,0 +1,150 @@
+//! From extracted pixel paths to styled [`Stroke`]s: sub-pixel points, point
+//! sampling (eq. (11)), Catmull-Rom curves, the T_c length cut, and width
+//! and opacity from feature scale and blurriness (§5.1–5.3).
+
+use super::extract::PixelPath;
+use super::fields::Fields;
+use super::ridge::Ridges;
+use crate::curve::{catmull_rom, sampling::sample_points};
+use crate::{LineKind, Stroke, StrokeAttributes};
+use kurbo::Point;
+
+/// How strokes are kept and drawn (§5.2–5.3, §8).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StrokeParams {
+    /// T_c: strokes shorter than this many pixels are removed (default 12).
+    pub min_length: f32,
+    /// f_l: strokes with a lower feature scale are omitted, or drawn at the
+    /// minimum width with `keep_details` (default 0.45).
+    pub detail_low: f32,
+    /// f_h: strokes with a higher feature scale get the maximum width (0.7).
+    pub detail_high: f32,
+    /// b_l: strokes with a lower blurriness are fully opaque (default 0.2).
+    pub focus_low: f32,
+    /// b_h: strokes with a higher blurriness are transparent, so removed (0.6).
+    pub focus_high: f32,
+    /// Width in pixels at f ≤ f_l (default 0.6).
+    pub min_width: f32,
+    /// Width in pixels at f ≥ f_h (default 2.5).
+    pub max_width: f32,
+    /// Draw strokes below f_l at `min_width` instead of omitting them.
+    pub keep_details: bool,
+}
+
+impl Default for StrokeParams {
+    fn default() -> Self {
+        StrokeParams {
+            min_length: 12.0,
+            detail_low: 0.45,
+            detail_high: 0.7,
+            focus_low: 0.2,
+            focus_high: 0.6,
+            min_width: 0.6,
+            max_width: 2.5,
+            keep_details: false,
+        }
+    }
+}
+
+/// Where `v` lies between `lo` and `hi`, clamped to [0, 1].
+fn ramp(v: f32, lo: f32, hi: f32) -> f32 {
+    if hi <= lo {
+        return if v >= hi { 1.0 } else { 0.0 };
+    }
+    ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+}
+
+/// §5.2: width from a stroke's mean feature scale f, linear from the
+/// minimum at f_l to the maximum at f_h; `None` if the stroke is omitted.
+pub fn stroke_width(f: f32, p: &StrokeParams) -> Option<f32> {
+    if f < p.detail_low && !p.keep_details {
+        return None;
+    }
+    Some(p.min_width + (p.max_width - p.min_width) * ramp(f, p.detail_low, p.detail_high))
+}
+
+/// §5.3: opacity from a stroke's mean blurriness b, 1 at b_l falling
+/// linearly to 0 at b_h.
+pub fn stroke_opacity(b: f32, p: &StrokeParams) -> f32 {
+    1.0 - ramp(b, p.focus_low, p.focus_high)
+}
+
+/// Turns a pixel path into a stroke, or `None` if it is shorter than T_c,
+/// below f_l (unless kept) or fully transparent.
+pub fn build_stroke(path: &PixelPath, ridges: &Ridges, fields: &Fields, p: &StrokeParams) -> Option<Stroke> {
+    let w = ridges.width;
+    let points: Vec<[f32; 2]> = path
+        .pixels
+        .iter()
+        .map(|&i| {
+            let n = ridges.normal[i];
+            let o = ridges.offset[i];
+            [(i % w) as f32 + 0.5 + o * n[0], (i / w) as f32 + 0.5 + o * n[1]]
+        })
+        .collect();
+    let mut length: f32 = points
+        .windows(2)
+        .map(|s| (s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1]))
+        .sum();
+    if path.closed && points.len() > 1 {
+        let (a, b) = (points[0], points[points.len() - 1]);
+        length += (a[0] - b[0]).hypot(a[1] - b[1]);
+    }
+    if length < p.min_length {
+        return None;
+    }
+    let count = path.pixels.len() as f32;
+    let f = path.pixels.iter().map(|&i| fields.feature_scale[i]).sum::<f32>() / count;
+    let b = path.pixels.iter().map(|&i| fields.blurriness[i]).sum::<f32>() / count;
+    let width = stroke_width(f, p)?;
+    let opacity = stroke_opacity(b, p);
+    if opacity <= 0.0 {
+        return None;
+    }
+    let normals: Vec<[f32; 2]> = path.pixels.iter().map(|&i| ridges.normal[i]).collect();
+    let kept = sample_points(&points, &normals, path.closed);
+    let samples: Vec<Point> = kept
+        .iter()
+        .map(|&k| Point::new(f64::from(points[k][0]), f64::from(points[k][1])))
+        .collect();
+    Some(Stroke {
+        kind: LineKind::Image,
+        curve: catmull_rom(&samples, path.closed),
+        points: samples,
+        profile: Vec::new(),
+        closed: path.closed,
+        width: f64::from(width),
+        opacity: f64::from(opacity),
+        visible: true,
+        attributes: StrokeAttributes {
+            feature_scale: Some(f),
+            blurriness: Some(b),
+            curvature: None,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn width_follows_feature_scale_between_thresholds() {
+        let p = StrokeParams::default();
+        assert_eq!(stroke_width(0.3, &p), None);
+        assert_eq!(stroke_width(0.45, &p), Some(p.min_width));
+        assert_eq!(stroke_width(0.9, &p), Some(p.max_width));
+        let mid = stroke_width(0.575, &p).unwrap();
+        assert!((mid - 0.5 * (p.min_width + p.max_width)).abs() < 1e-5);
+        let keep = StrokeParams { keep_details: true, ..p };
+        assert_eq!(stroke_width(0.1, &keep), Some(p.min_width));
+    }
+
+    #[test]
+    fn opacity_falls_with_blurriness() {
+        let p = StrokeParams::default();
+        assert_eq!(stroke_opacity(0.1, &p), 1.0);
+        assert_eq!(stroke_opacity(0.7, &p), 0.0);
+        assert!((stroke_opacity(0.4, &p) - 0.5).abs() < 1e-6);
+    }
+}

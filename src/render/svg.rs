@@ -1,0 +1,300 @@
+//! The layered SVG writer (DESIGN.md, "SVG"): Inkscape layers `source`,
+//! `lines`, `hidden`, `centerlines` and `guidance`, provenance JSON in
+//! `<metadata>`, and the viewBox on the input's pixel grid.
+
+use crate::style::{outline, Style};
+use crate::{Drawing, LineKind, SourceImage, Stroke};
+use base64::Engine;
+use kurbo::{BezPath, PathEl};
+use rayon::prelude::*;
+use std::fmt::Write;
+
+/// The labels of the layers, in document order.
+pub const LAYERS: [&str; 5] = ["source", "lines", "hidden", "centerlines", "guidance"];
+
+/// Renders `drawing` as SVG text with the default style.
+pub fn to_string(drawing: &Drawing) -> String {
+    to_string_styled(drawing, &Style::default())
+}
+
+/// Renders `drawing` as SVG text with `style`. The output depends only on
+/// its arguments, so identical inputs give identical bytes.
+pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
+    let (w, h) = (drawing.width, drawing.height);
+    let mut s = String::with_capacity(4096 + drawing.strokes.len() * 400);
+    s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n");
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" \
+         xmlns:xlink=\"http://www.w3.org/1999/xlink\" \
+         xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
+         xmlns:sodipodi=\"http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd\" \
+         version=\"1.1\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">"
+    );
+    let provenance = serde_json::to_string(&drawing.provenance).unwrap_or_default();
+    let _ = writeln!(
+        s,
+        "<metadata id=\"fewlines-provenance\">{}</metadata>",
+        escape(&provenance)
+    );
+
+    // source: hidden and locked.
+    let _ = write!(
+        s,
+        "<g id=\"layer-source\" inkscape:groupmode=\"layer\" inkscape:label=\"source\" \
+         sodipodi:insensitive=\"true\" style=\"display:none\">"
+    );
+    if let SourceImage::Encoded { mime, bytes } = &drawing.source {
+        let data = base64::engine::general_purpose::STANDARD.encode(bytes);
+        let _ = write!(
+            s,
+            "\n<image id=\"source-image\" x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" \
+             preserveAspectRatio=\"none\" xlink:href=\"data:{mime};base64,{data}\"/>\n"
+        );
+    }
+    s.push_str("</g>\n");
+
+    let ids = stroke_ids(drawing);
+    let outlines: Vec<BezPath> = drawing
+        .strokes
+        .par_iter()
+        .map(|st| outline(&st.curve, st.width, &st.profile, st.closed, &style.brush))
+        .collect();
+
+    for (label, visible) in [("lines", true), ("hidden", false)] {
+        if !visible && drawing.strokes.iter().all(|st| st.visible) {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "<g id=\"layer-{label}\" inkscape:groupmode=\"layer\" inkscape:label=\"{label}\">"
+        );
+        for kind in LineKind::ALL {
+            let members: Vec<usize> = (0..drawing.strokes.len())
+                .filter(|&k| drawing.strokes[k].kind == kind && drawing.strokes[k].visible == visible)
+                .collect();
+            if members.is_empty() {
+                continue;
+            }
+            let _ = writeln!(
+                s,
+                "<g id=\"{label}-{name}\" inkscape:label=\"{name}\">",
+                name = kind.name()
+            );
+            for k in members {
+                let st = &drawing.strokes[k];
+                let _ = write!(
+                    s,
+                    "<path id=\"{}\" d=\"{}\" fill=\"{}\" fill-opacity=\"{}\"",
+                    ids[k],
+                    path_data(&outlines[k]),
+                    style.colour,
+                    num(st.opacity)
+                );
+                attributes(&mut s, st);
+                s.push_str("/>\n");
+            }
+            s.push_str("</g>\n");
+        }
+        s.push_str("</g>\n");
+    }
+
+    s.push_str(
+        "<g id=\"layer-centerlines\" inkscape:groupmode=\"layer\" inkscape:label=\"centerlines\" \
+         style=\"display:none\">\n",
+    );
+    for kind in LineKind::ALL {
+        let members: Vec<usize> = (0..drawing.strokes.len())
+            .filter(|&k| drawing.strokes[k].kind == kind)
+            .collect();
+        if members.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            s,
+            "<g id=\"centerlines-{name}\" inkscape:label=\"{name}\">",
+            name = kind.name()
+        );
+        for k in members {
+            let st = &drawing.strokes[k];
+            let _ = writeln!(
+                s,
+                "<path id=\"{}-c\" d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" \
+                 stroke-opacity=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
+                ids[k],
+                path_data(&st.curve),
+                style.colour,
+                num(st.width),
+                num(st.opacity)
+            );
+        }
+        s.push_str("</g>\n");
+    }
+    s.push_str("</g>\n");
+    s.push_str("<g id=\"layer-guidance\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\"/>\n");
+    s.push_str("</svg>\n");
+    s
+}
+
+/// Stable ids: the kind's name and the stroke's number within its kind and
+/// visibility, e.g. `image-0007` or `silhouette-hidden-0002`.
+fn stroke_ids(drawing: &Drawing) -> Vec<String> {
+    let mut counters = std::collections::HashMap::new();
+    drawing
+        .strokes
+        .iter()
+        .map(|st| {
+            let n = counters.entry((st.kind, st.visible)).or_insert(0usize);
+            *n += 1;
+            if st.visible {
+                format!("{}-{:04}", st.kind.name(), n)
+            } else {
+                format!("{}-hidden-{:04}", st.kind.name(), n)
+            }
+        })
+        .collect()
+}
+
+fn attributes(s: &mut String, st: &Stroke) {
+    let a = &st.attributes;
+    if let Some(v) = a.feature_scale {
+        let _ = write!(s, " data-feature-scale=\"{}\"", num(f64::from(v)));
+    }
+    if let Some(v) = a.blurriness {
+        let _ = write!(s, " data-blurriness=\"{}\"", num(f64::from(v)));
+    }
+    if let Some(v) = a.curvature {
+        let _ = write!(s, " data-curvature=\"{}\"", num(f64::from(v)));
+    }
+}
+
+/// SVG path data with coordinates rounded to 1/1000 of a pixel.
+pub fn path_data(path: &BezPath) -> String {
+    let mut d = String::with_capacity(path.elements().len() * 24);
+    for el in path.elements() {
+        if !d.is_empty() {
+            d.push(' ');
+        }
+        match el {
+            PathEl::MoveTo(p) => {
+                let _ = write!(d, "M{} {}", num(p.x), num(p.y));
+            }
+            PathEl::LineTo(p) => {
+                let _ = write!(d, "L{} {}", num(p.x), num(p.y));
+            }
+            PathEl::QuadTo(a, p) => {
+                let _ = write!(d, "Q{} {} {} {}", num(a.x), num(a.y), num(p.x), num(p.y));
+            }
+            PathEl::CurveTo(a, b, p) => {
+                let _ = write!(
+                    d,
+                    "C{} {} {} {} {} {}",
+                    num(a.x),
+                    num(a.y),
+                    num(b.x),
+                    num(b.y),
+                    num(p.x),
+                    num(p.y)
+                );
+            }
+            PathEl::ClosePath => d.push('Z'),
+        }
+    }
+    d
+}
+
+/// A number with at most three decimals and no trailing zeros.
+pub fn num(v: f64) -> String {
+    let r = (v * 1000.0).round() / 1000.0;
+    let r = if r == 0.0 { 0.0 } else { r };
+    let mut t = format!("{r:.3}");
+    while t.ends_with('0') {
+        t.pop();
+    }
+    if t.ends_with('.') {
+        t.pop();
+    }
+    t
+}
+
+/// Escapes text for XML character data and attribute values.
+pub fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Provenance, StrokeAttributes};
+    use kurbo::Point;
+
+    fn drawing() -> Drawing {
+        let mut curve = BezPath::new();
+        curve.move_to((2.0, 2.0));
+        curve.curve_to((5.0, 2.0), (8.0, 3.0), (12.0, 6.0));
+        let stroke = Stroke {
+            kind: LineKind::Image,
+            points: vec![Point::new(2.0, 2.0), Point::new(12.0, 6.0)],
+            profile: vec![],
+            curve,
+            closed: false,
+            width: 2.0,
+            opacity: 0.75,
+            visible: true,
+            attributes: StrokeAttributes {
+                feature_scale: Some(0.625),
+                blurriness: Some(0.25),
+                curvature: None,
+            },
+        };
+        Drawing {
+            width: 16,
+            height: 10,
+            strokes: vec![stroke],
+            source: SourceImage::None,
+            provenance: Provenance {
+                generator: "test".into(),
+                input_kind: "image".into(),
+                source: "a<b>.png".into(),
+                parameters: serde_json::json!({"x": 1}),
+                seed: 0,
+            },
+        }
+    }
+
+    #[test]
+    fn numbers_are_short_and_stable() {
+        assert_eq!(num(1.0), "1");
+        assert_eq!(num(-0.0001), "0");
+        assert_eq!(num(2.12345), "2.123");
+        assert_eq!(num(0.5), "0.5");
+    }
+
+    #[test]
+    fn layers_come_in_contract_order_and_parse_with_usvg() {
+        let svg = to_string(&drawing());
+        let at = |label: &str| svg.find(&format!("inkscape:label=\"{label}\"")).unwrap_or(usize::MAX);
+        assert!(at("source") < at("lines"));
+        assert!(at("lines") < at("centerlines"));
+        assert!(at("centerlines") < at("guidance"));
+        assert_eq!(at("hidden"), usize::MAX, "no hidden layer without hidden strokes");
+        assert!(svg.contains("id=\"image-0001\""));
+        assert!(svg.contains("id=\"image-0001-c\""));
+        assert!(svg.contains("data-feature-scale=\"0.625\""));
+        assert!(svg.contains("fill-opacity=\"0.75\""));
+        assert!(svg.contains("a&lt;b&gt;.png"), "provenance is escaped");
+        let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
+        assert_eq!(tree.size().width(), 16.0);
+        assert!(tree.root().has_children());
+    }
+}
