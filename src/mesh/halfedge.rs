@@ -1,0 +1,326 @@
+//! Edge adjacency (§3: "a half-edge data structure is then constructed to
+//! maintain edge adjacency information").
+//!
+//! The structure is the implicit half-edge form for triangle meshes: half-edge
+//! `h = 3·t + k` runs from corner `k` of triangle `t` to corner `k + 1 (mod 3)`,
+//! so `next` and `face` are arithmetic and only `twin` is stored. Open
+//! boundaries have no twin. An edge shared by more than two triangles
+//! (non-manifold), or by two triangles that run it in the same direction
+//! (inconsistent orientation), is split: each of its half-edges becomes a
+//! boundary edge of its own fan, and the split is counted.
+
+use super::load::TriMesh;
+use rayon::prelude::*;
+
+/// No twin: the half-edge lies on a boundary.
+pub const NONE: u32 = u32::MAX;
+
+/// One undirected edge with its one or two half-edges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edge {
+    /// Its end vertices, in the direction of `half[0]`.
+    pub v: [u32; 2],
+    /// Its half-edges; `half[1]` is [`NONE`] on a boundary.
+    pub half: [u32; 2],
+}
+
+impl Edge {
+    /// The triangles on either side (`NONE` for a missing one).
+    pub fn faces(&self) -> [u32; 2] {
+        [
+            self.half[0] / 3,
+            if self.half[1] == NONE {
+                NONE
+            } else {
+                self.half[1] / 3
+            },
+        ]
+    }
+
+    /// True when only one triangle touches the edge.
+    pub fn is_boundary(&self) -> bool {
+        self.half[1] == NONE
+    }
+}
+
+/// Adjacency of a [`TriMesh`], plus face and vertex normals.
+#[derive(Clone, Debug)]
+pub struct HalfEdgeMesh {
+    /// `twin[h]`: the opposite half-edge, or [`NONE`].
+    pub twin: Vec<u32>,
+    /// Every undirected edge, ordered by (smaller vertex, larger vertex, half-edge).
+    pub edges: Vec<Edge>,
+    /// Unit face normals (right-handed from the OBJ corner order).
+    pub face_normals: Vec<[f32; 3]>,
+    /// Unit vertex normals: the area-weighted mean of the incident face normals.
+    pub vertex_normals: Vec<[f32; 3]>,
+    /// Vertex → neighbours, compressed: neighbours of `v` are
+    /// `ring[ring_start[v]..ring_start[v + 1]]`.
+    pub ring_start: Vec<u32>,
+    /// See `ring_start`.
+    pub ring: Vec<u32>,
+    /// Vertex pairs shared by more than two triangles (split into boundaries).
+    pub non_manifold: usize,
+    /// Vertex pairs whose two triangles disagree on orientation (split too).
+    pub inconsistent: usize,
+}
+
+/// Cross product.
+pub(crate) fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// `a − b`.
+pub(crate) fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// Dot product.
+pub(crate) fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `a / |a|`, or zero for the zero vector.
+pub(crate) fn normalize(a: [f32; 3]) -> [f32; 3] {
+    let l = dot(a, a).sqrt();
+    if l > 0.0 {
+        [a[0] / l, a[1] / l, a[2] / l]
+    } else {
+        [0.0; 3]
+    }
+}
+
+impl HalfEdgeMesh {
+    /// Builds the adjacency in O(n): half-edges are bucketed by their smaller
+    /// vertex (a counting sort), and each small bucket is grouped by the
+    /// larger vertex.
+    pub fn build(mesh: &TriMesh) -> HalfEdgeMesh {
+        let nv = mesh.positions.len();
+        let tris = &mesh.triangles;
+        let nh = tris.len() * 3;
+        let ends = |h: usize| {
+            let t = tris[h / 3];
+            (t[h % 3], t[(h + 1) % 3])
+        };
+        // Counting sort of half-edges by min vertex.
+        let mut start = vec![0u32; nv + 1];
+        for h in 0..nh {
+            let (a, b) = ends(h);
+            start[a.min(b) as usize + 1] += 1;
+        }
+        for v in 0..nv {
+            start[v + 1] += start[v];
+        }
+        let mut fill = start.clone();
+        let mut bucket = vec![0u32; nh];
+        for h in 0..nh {
+            let (a, b) = ends(h);
+            let m = a.min(b) as usize;
+            bucket[fill[m] as usize] = h as u32;
+            fill[m] += 1;
+        }
+        drop(fill);
+        // Group each bucket by max vertex; buckets are independent.
+        let groups: Vec<Grouped> = (0..nv)
+            .into_par_iter()
+            .with_min_len(4096)
+            .fold(Grouped::default, |mut acc, v| {
+                acc.scratch.clear();
+                acc.scratch
+                    .extend_from_slice(&bucket[start[v] as usize..start[v + 1] as usize]);
+                acc.scratch.sort_unstable_by_key(|&h| {
+                    let (a, c) = ends(h as usize);
+                    (a.max(c), h)
+                });
+                let b = std::mem::take(&mut acc.scratch);
+                let mut i = 0;
+                while i < b.len() {
+                    let (a0, c0) = ends(b[i] as usize);
+                    let hi = a0.max(c0);
+                    let mut j = i + 1;
+                    while j < b.len() && {
+                        let (a, c) = ends(b[j] as usize);
+                        a.max(c) == hi
+                    } {
+                        j += 1;
+                    }
+                    acc.group(&b[i..j], ends);
+                    i = j;
+                }
+                acc.scratch = b;
+                acc
+            })
+            .collect();
+        let mut twin = vec![NONE; nh];
+        let ne: usize = groups.iter().map(|g| g.edges.len()).sum();
+        let mut edges = Vec::with_capacity(ne);
+        let (mut non_manifold, mut inconsistent) = (0, 0);
+        for g in groups {
+            for e in &g.edges {
+                if e.half[1] != NONE {
+                    twin[e.half[0] as usize] = e.half[1];
+                    twin[e.half[1] as usize] = e.half[0];
+                }
+            }
+            edges.extend(g.edges);
+            non_manifold += g.non_manifold;
+            inconsistent += g.inconsistent;
+        }
+        let raw: Vec<[f32; 3]> = tris
+            .par_iter()
+            .map(|t| {
+                let p = |i: u32| mesh.positions[i as usize];
+                cross(sub(p(t[1]), p(t[0])), sub(p(t[2]), p(t[0])))
+            })
+            .collect();
+        let face_normals = raw.par_iter().map(|&n| normalize(n)).collect();
+        let mut acc = vec![[0f32; 3]; nv];
+        for (t, n) in tris.iter().zip(&raw) {
+            for &v in t {
+                let a = &mut acc[v as usize];
+                a[0] += n[0];
+                a[1] += n[1];
+                a[2] += n[2];
+            }
+        }
+        let vertex_normals = acc.into_par_iter().map(normalize).collect();
+        let (ring_start, ring) = one_rings(nv, &edges);
+        HalfEdgeMesh {
+            twin,
+            edges,
+            face_normals,
+            vertex_normals,
+            ring_start,
+            ring,
+            non_manifold,
+            inconsistent,
+        }
+    }
+
+    /// The neighbours of vertex `v`.
+    pub fn neighbours(&self, v: usize) -> &[u32] {
+        &self.ring[self.ring_start[v] as usize..self.ring_start[v + 1] as usize]
+    }
+}
+
+/// Edges found in a run of buckets, and what was split.
+#[derive(Default)]
+struct Grouped {
+    edges: Vec<Edge>,
+    non_manifold: usize,
+    inconsistent: usize,
+    scratch: Vec<u32>,
+}
+
+impl Grouped {
+    /// One vertex pair's half-edges `g`: a manifold edge when there are two
+    /// running opposite ways, else one boundary edge per half-edge.
+    fn group(&mut self, g: &[u32], ends: impl Fn(usize) -> (u32, u32)) {
+        let (a0, c0) = ends(g[0] as usize);
+        if g.len() == 2 && ends(g[1] as usize).0 != a0 {
+            self.edges.push(Edge {
+                v: [a0, c0],
+                half: [g[0], g[1]],
+            });
+            return;
+        }
+        if g.len() > 2 {
+            self.non_manifold += 1;
+        } else if g.len() == 2 {
+            self.inconsistent += 1;
+        }
+        for &h in g {
+            let (a, c) = ends(h as usize);
+            self.edges.push(Edge {
+                v: [a, c],
+                half: [h, NONE],
+            });
+        }
+    }
+}
+
+/// Vertex → neighbour lists from the edge list (parallel edges of a split
+/// non-manifold edge appear once per edge).
+fn one_rings(nv: usize, edges: &[Edge]) -> (Vec<u32>, Vec<u32>) {
+    let mut start = vec![0u32; nv + 1];
+    for e in edges {
+        start[e.v[0] as usize + 1] += 1;
+        start[e.v[1] as usize + 1] += 1;
+    }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut ring = vec![0u32; start[nv] as usize];
+    for e in edges {
+        for (a, b) in [(e.v[0], e.v[1]), (e.v[1], e.v[0])] {
+            ring[fill[a as usize] as usize] = b;
+            fill[a as usize] += 1;
+        }
+    }
+    (start, ring)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mesh(tris: &[[u32; 3]], nv: usize) -> TriMesh {
+        TriMesh {
+            positions: (0..nv)
+                .map(|i| {
+                    let a = i as f32;
+                    [a.cos(), a.sin(), 0.1 * a * a]
+                })
+                .collect(),
+            triangles: tris.to_vec(),
+        }
+    }
+
+    #[test]
+    fn tetrahedron_is_closed_and_twins_are_symmetric() {
+        let m = mesh(&[[0, 2, 1], [0, 1, 3], [1, 2, 3], [2, 0, 3]], 4);
+        let he = HalfEdgeMesh::build(&m);
+        assert_eq!(he.edges.len(), 6);
+        assert!(he.edges.iter().all(|e| !e.is_boundary()));
+        for (h, &t) in he.twin.iter().enumerate() {
+            assert_eq!(he.twin[t as usize] as usize, h);
+        }
+        assert_eq!(he.neighbours(0).len(), 3);
+        assert_eq!((he.non_manifold, he.inconsistent), (0, 0));
+    }
+
+    #[test]
+    fn open_fan_has_boundary_edges() {
+        let m = mesh(&[[0, 1, 2], [0, 2, 3]], 4);
+        let he = HalfEdgeMesh::build(&m);
+        assert_eq!(he.edges.len(), 5);
+        assert_eq!(he.edges.iter().filter(|e| e.is_boundary()).count(), 4);
+    }
+
+    #[test]
+    fn three_faces_on_one_edge_become_three_boundaries() {
+        let m = mesh(&[[0, 1, 2], [1, 0, 3], [0, 1, 4]], 5);
+        let he = HalfEdgeMesh::build(&m);
+        assert_eq!(he.non_manifold, 1);
+        let on01 = he
+            .edges
+            .iter()
+            .filter(|e| e.v[0].min(e.v[1]) == 0 && e.v[0].max(e.v[1]) == 1)
+            .collect::<Vec<_>>();
+        assert_eq!(on01.len(), 3);
+        assert!(on01.iter().all(|e| e.is_boundary()));
+    }
+
+    #[test]
+    fn flipped_neighbour_is_counted_and_split() {
+        let m = mesh(&[[0, 1, 2], [0, 1, 3]], 4);
+        let he = HalfEdgeMesh::build(&m);
+        assert_eq!(he.inconsistent, 1);
+        assert!(he.edges.iter().all(|e| e.is_boundary()));
+    }
+}

@@ -1,0 +1,470 @@
+//! Mesh paper ("A Few Good Lines: Suggestive Drawing of 3D Models"): feature
+//! edges of a triangle mesh, chained, weighted by curvature, smoothed by
+//! B-splines and tested for visibility, as a [`Drawing`].
+//!
+//! The stages, one module each: [`load`] (OBJ → welded [`TriMesh`]),
+//! [`halfedge`] (adjacency and normals), [`curvature`] (w_i, §3.1),
+//! [`camera`] (the exact view of DESIGN.md), [`features`] (edge types,
+//! §3.1), [`chain`] (§3.2), [`zbuffer`] and [`visibility`] (§3.5),
+//! [`weight`] (§3.3), the B-spline of [`crate::curve::bspline`] (§3.4) and
+//! [`source`] (the shaded `source` layer).
+//!
+//! ```
+//! use fewlines::mesh::{draw_mesh_bytes, MeshOptions};
+//! use fewlines::LineKind;
+//!
+//! // A tetrahedron: its outline is drawn as silhouette strokes.
+//! let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+//! let r = draw_mesh_bytes(obj.as_bytes(), "tet.obj", &MeshOptions::default()).unwrap();
+//! assert!(r.drawing.strokes_of(LineKind::Silhouette, true).count() >= 1);
+//! ```
+
+pub mod camera;
+pub mod chain;
+pub mod curvature;
+pub mod features;
+pub mod halfedge;
+pub mod load;
+pub mod rng;
+pub mod source;
+pub mod visibility;
+pub mod weight;
+pub mod zbuffer;
+
+pub use camera::{Camera, View};
+pub use chain::{Chain, GraphKind};
+pub use curvature::Estimator;
+pub use load::{LoadReport, TriMesh};
+
+use crate::curve::bspline::{uniform_bspline, uniform_bspline_closed, uniform_bspline_values};
+use crate::{Drawing, Error, LineKind, Provenance, Result, SourceImage, Stroke, StrokeAttributes};
+use halfedge::HalfEdgeMesh;
+use rayon::prelude::*;
+use std::path::Path;
+use visibility::{Run, Scene};
+use zbuffer::DepthBuffer;
+
+/// The five mesh feature types, in chaining and drawing order.
+pub const MESH_KINDS: [LineKind; 5] = [
+    LineKind::Silhouette,
+    LineKind::Boundary,
+    LineKind::Crease,
+    LineKind::Cap,
+    LineKind::Pit,
+];
+
+/// Every option of the mesh pipeline (the CLI's `fewlines mesh` flags).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshOptions {
+    /// Camera and canvas.
+    pub view: View,
+    /// Which feature types to draw (default: all five).
+    pub features: Vec<LineKind>,
+    /// Crease angle range (min, max) in degrees (default 45, 180).
+    pub crease: (f64, f64),
+    /// Curvature estimator for caps, pits and weights (default Turk).
+    pub curvature: Estimator,
+    /// τ_cap: convex when w > τ_cap (w in units of 1/R; default 3).
+    pub cap_threshold: f32,
+    /// τ_pit: concave when w < −τ_pit (default 3).
+    pub pit_threshold: f32,
+    /// Undirected or directed chaining graphs (default undirected).
+    pub graph: GraphKind,
+    /// Seed of the one random generator (default 0).
+    pub seed: u64,
+    /// B-spline order m, 2..=6 (default 3).
+    pub order: usize,
+    /// §3.5 depth-test offset δ along the vertex normal, in units of R
+    /// (default 0.005).
+    pub offset: f64,
+    /// Keep occluded runs as hidden strokes (default false).
+    pub hidden: bool,
+    /// ε: the smallest relative weight (default 0.25).
+    pub min_weight: f64,
+    /// Stroke width in px at relative weight 1 (default 3).
+    pub weight_scale: f64,
+    /// Z-buffer samples per pixel along each axis, 2..=4 (default 2).
+    pub supersample: u32,
+}
+
+impl Default for MeshOptions {
+    fn default() -> Self {
+        MeshOptions {
+            view: View::default(),
+            features: MESH_KINDS.to_vec(),
+            crease: (45.0, 180.0),
+            curvature: Estimator::Turk,
+            cap_threshold: 3.0,
+            pit_threshold: 3.0,
+            graph: GraphKind::Undirected,
+            seed: 0,
+            order: 3,
+            offset: 0.005,
+            hidden: false,
+            min_weight: 0.25,
+            weight_scale: 3.0,
+            supersample: 2,
+        }
+    }
+}
+
+impl MeshOptions {
+    /// Checks every range; a [`Error::BadParameter`] names the option.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |s: String| Err(Error::BadParameter(s));
+        let v = &self.view;
+        if !(v.azimuth.is_finite() && v.elevation.is_finite()) {
+            return bad("--view: azimuth and elevation must be finite".into());
+        }
+        if !(v.fov > 0.0 && v.fov < 180.0) {
+            return bad(format!("--fov {}: must lie in (0, 180) degrees", v.fov));
+        }
+        if v.width == 0 || v.height == 0 || v.width > 16384 || v.height > 16384 {
+            return bad(format!(
+                "--size {}x{}: each side must be 1..=16384",
+                v.width, v.height
+            ));
+        }
+        let (lo, hi) = self.crease;
+        if !(0.0 <= lo && lo <= hi && hi <= 180.0) {
+            return bad(format!("--crease {lo},{hi}: need 0 <= min <= max <= 180"));
+        }
+        if !(2..=6).contains(&self.order) {
+            return bad(format!("--order {}: must be 2..=6", self.order));
+        }
+        if !(self.cap_threshold.is_finite() && self.pit_threshold.is_finite()) {
+            return bad("--cap-threshold/--pit-threshold must be finite".into());
+        }
+        if !(self.offset.is_finite() && self.offset >= 0.0) {
+            return bad(format!("--offset {}: must be >= 0", self.offset));
+        }
+        if !(0.0..=1.0).contains(&self.min_weight) {
+            return bad(format!("--min-weight {}: must be 0..=1", self.min_weight));
+        }
+        if !(self.weight_scale.is_finite() && self.weight_scale > 0.0) {
+            return bad(format!("--weight-scale {}: must be > 0", self.weight_scale));
+        }
+        if !(2..=4).contains(&self.supersample) {
+            return bad(format!("supersample {}: must be 2..=4", self.supersample));
+        }
+        Ok(())
+    }
+}
+
+/// n_c and l_c of one feature type (Fig. 11), before visibility.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TypeStats {
+    /// The feature type.
+    pub kind: LineKind,
+    /// Feature edges of this type.
+    pub edges: usize,
+    /// n_c: chains built.
+    pub chains: usize,
+    /// l_c: mean chain length in vertices.
+    pub mean_length: f64,
+    /// Strokes drawn (visible, plus hidden when asked).
+    pub strokes: usize,
+}
+
+/// A drawing plus what the caller should report.
+#[derive(Clone, Debug)]
+pub struct MeshResult {
+    /// The drawing.
+    pub drawing: Drawing,
+    /// Per-type statistics, in [`MESH_KINDS`] order (selected types only).
+    pub stats: Vec<TypeStats>,
+    /// Repairs and oddities worth a warning (degenerate faces dropped,
+    /// non-manifold edges, mesh out of view).
+    pub warnings: Vec<String>,
+    /// What loading merged and dropped.
+    pub load: LoadReport,
+}
+
+/// The object-space stages (§3.1–3.2): adjacency, camera, curvature, edge
+/// types and chains, for tests and tools that want them without drawing.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    /// Adjacency and normals.
+    pub halfedge: HalfEdgeMesh,
+    /// Bounding-box centre c and radius R.
+    pub bounds: ([f64; 3], f64),
+    /// The camera.
+    pub camera: Camera,
+    /// w_i per vertex (units of 1/R).
+    pub curvature: Vec<f32>,
+    /// The type of each edge of `halfedge.edges`.
+    pub edge_kinds: Vec<Option<LineKind>>,
+    /// Chains of each selected type, in [`MESH_KINDS`] order.
+    pub chains: Vec<(LineKind, Vec<Chain>)>,
+}
+
+/// Classifies and chains the edges of `mesh` under `opts`.
+pub fn analyse(mesh: &TriMesh, opts: &MeshOptions) -> Result<Analysis> {
+    opts.validate()?;
+    let he = HalfEdgeMesh::build(mesh);
+    let (centre, radius) = camera::bounds(mesh);
+    let cam = Camera::frame(centre, radius, &opts.view);
+    Ok(analyse_with_camera(mesh, he, (centre, radius), cam, opts))
+}
+
+/// [`analyse`] with a camera of the caller's choosing.
+pub fn analyse_with_camera(
+    mesh: &TriMesh,
+    he: HalfEdgeMesh,
+    bounds: ([f64; 3], f64),
+    cam: Camera,
+    opts: &MeshOptions,
+) -> Analysis {
+    let radius = if bounds.1 > 0.0 { bounds.1 } else { 1.0 };
+    let w = curvature::vertex_curvature(mesh, &he, opts.curvature, radius as f32);
+    let front = features::front_faces(mesh, &he, &cam);
+    let params = features::FeatureParams {
+        crease: opts.crease,
+        cap_threshold: opts.cap_threshold,
+        pit_threshold: opts.pit_threshold,
+    };
+    let kinds = features::classify_edges(&he, &front, &w, &params);
+    let mut rng = rng::SplitMix64::new(opts.seed);
+    let mut chains = Vec::new();
+    for kind in MESH_KINDS {
+        if !opts.features.contains(&kind) {
+            continue;
+        }
+        let edges: Vec<[u32; 2]> = he
+            .edges
+            .iter()
+            .zip(&kinds)
+            .filter(|(_, &k)| k == Some(kind))
+            .map(|(e, _)| e.v)
+            .collect();
+        chains.push((kind, chain::build_all_chains(&edges, opts.graph, &mut rng)));
+    }
+    Analysis {
+        halfedge: he,
+        bounds,
+        camera: cam,
+        curvature: w,
+        edge_kinds: kinds,
+        chains,
+    }
+}
+
+/// Reads the OBJ at `path` and draws it.
+pub fn draw_mesh(path: &Path, opts: &MeshOptions) -> Result<MeshResult> {
+    opts.validate()?;
+    let (mesh, report) = load::load_obj_file(path)?;
+    draw_trimesh(&mesh, report, &path.display().to_string(), opts)
+}
+
+/// Draws OBJ text held in memory; `name` names it in errors and provenance.
+pub fn draw_mesh_bytes(bytes: &[u8], name: &str, opts: &MeshOptions) -> Result<MeshResult> {
+    opts.validate()?;
+    let (mesh, report) = load::load_obj_bytes(bytes, Path::new(name))?;
+    draw_trimesh(&mesh, report, name, opts)
+}
+
+/// Draws a loaded mesh with the framed camera of DESIGN.md.
+pub fn draw_trimesh(
+    mesh: &TriMesh,
+    report: LoadReport,
+    name: &str,
+    opts: &MeshOptions,
+) -> Result<MeshResult> {
+    let a = analyse(mesh, opts)?;
+    Ok(render(mesh, a, report, name, opts))
+}
+
+/// The image-space stages (§3.3–3.5) on an [`Analysis`]: Z-buffer,
+/// visibility runs, weights, B-splines, shaded source and provenance.
+pub fn render(
+    mesh: &TriMesh,
+    a: Analysis,
+    report: LoadReport,
+    name: &str,
+    opts: &MeshOptions,
+) -> MeshResult {
+    let cam = &a.camera;
+    let (w, h) = (cam.width, cam.height);
+    let mut warnings = Vec::new();
+    if report.degenerate > 0 {
+        warnings.push(format!(
+            "dropped {} degenerate triangles",
+            report.degenerate
+        ));
+    }
+    if a.halfedge.non_manifold > 0 {
+        warnings.push(format!(
+            "{} non-manifold edges (more than two triangles) drawn as boundaries of each fan",
+            a.halfedge.non_manifold
+        ));
+    }
+    if a.halfedge.inconsistent > 0 {
+        warnings.push(format!(
+            "{} edges between inconsistently oriented triangles treated as boundaries",
+            a.halfedge.inconsistent
+        ));
+    }
+    let screen: Vec<[f32; 3]> = mesh
+        .positions
+        .par_iter()
+        .map(|p| match cam.project(p.map(f64::from)) {
+            Some(q) => q.map(|c| c as f32),
+            None => [f32::NAN; 3],
+        })
+        .collect();
+    let in_view = mesh.triangles.par_iter().any(|t| {
+        t.iter().any(|&v| {
+            let q = screen[v as usize];
+            q[0] >= 0.0 && q[0] <= w as f32 && q[1] >= 0.0 && q[1] <= h as f32
+        })
+    });
+    let greys = source::face_greys(&a.halfedge.face_normals, cam);
+    let (zb, grey) = DepthBuffer::render(
+        &screen,
+        &mesh.triangles,
+        w,
+        h,
+        opts.supersample,
+        cam.ortho,
+        &greys,
+    );
+    let png = source::encode_png(&grey, w, h);
+    let scene = Scene {
+        positions: &mesh.positions,
+        normals: &a.halfedge.vertex_normals,
+        curvature: &a.curvature,
+        camera: cam,
+        zbuffer: &zb,
+        offset: opts.offset * a.bounds.1,
+    };
+    let runs: Vec<(LineKind, Vec<Run>)> = if in_view {
+        a.chains
+            .iter()
+            .map(|(kind, chains)| {
+                let r = chains
+                    .par_iter()
+                    .flat_map_iter(|c| visibility::split_runs(c, &scene, opts.hidden))
+                    .collect();
+                (*kind, r)
+            })
+            .collect()
+    } else {
+        warnings.push("the mesh lies wholly outside the view: nothing to draw".into());
+        a.chains.iter().map(|(k, _)| (*k, Vec::new())).collect()
+    };
+    let all_w: Vec<f32> = runs
+        .iter()
+        .flat_map(|(_, r)| r.iter().flat_map(|r| r.weights.iter().copied()))
+        .collect();
+    let w_ref = weight::reference(&all_w);
+    let mut strokes = Vec::new();
+    let mut stats = Vec::new();
+    for ((kind, chains), (_, runs)) in a.chains.iter().zip(&runs) {
+        let made: Vec<Stroke> = runs
+            .par_iter()
+            .filter_map(|r| make_stroke(*kind, r, w_ref, opts))
+            .collect();
+        let (n_c, l_c) = chain::chain_stats(chains);
+        stats.push(TypeStats {
+            kind: *kind,
+            edges: a.edge_kinds.iter().filter(|&&k| k == Some(*kind)).count(),
+            chains: n_c,
+            mean_length: l_c,
+            strokes: made.len(),
+        });
+        strokes.extend(made);
+    }
+    let provenance = Provenance {
+        generator: format!("fewlines {}", env!("CARGO_PKG_VERSION")),
+        input_kind: "mesh".into(),
+        source: name.into(),
+        parameters: parameters(opts, &a, w_ref),
+        seed: opts.seed,
+    };
+    MeshResult {
+        drawing: Drawing {
+            width: w,
+            height: h,
+            strokes,
+            source: SourceImage::Encoded {
+                mime: "image/png",
+                bytes: png,
+            },
+            provenance,
+        },
+        stats,
+        warnings,
+        load: report,
+    }
+}
+
+/// One run as a stroke: B-spline centre line of order m and the same
+/// B-spline applied to the relative weights as the width profile.
+fn make_stroke(kind: LineKind, run: &Run, w_ref: f32, opts: &MeshOptions) -> Option<Stroke> {
+    let curve = if run.closed {
+        uniform_bspline_closed(&run.points, opts.order)
+    } else {
+        uniform_bspline(&run.points, opts.order)
+    };
+    if curve.is_empty() {
+        return None;
+    }
+    let rel: Vec<f64> = run
+        .weights
+        .iter()
+        .map(|&x| weight::relative(x, w_ref, opts.min_weight))
+        .collect();
+    let profile = uniform_bspline_values(&rel, opts.order, run.closed, 2)
+        .into_iter()
+        .map(|x| x as f32)
+        .collect();
+    let mean = run.weights.iter().sum::<f32>() / run.weights.len() as f32;
+    Some(Stroke {
+        kind,
+        points: run.points.clone(),
+        profile,
+        curve,
+        closed: run.closed,
+        width: opts.weight_scale,
+        opacity: 1.0,
+        visible: run.visible,
+        attributes: StrokeAttributes {
+            curvature: Some(mean),
+            ..StrokeAttributes::default()
+        },
+    })
+}
+
+/// Every option, the camera and the reference curvature, by long option name.
+fn parameters(opts: &MeshOptions, a: &Analysis, w_ref: f32) -> serde_json::Value {
+    let v = &opts.view;
+    serde_json::json!({
+        "view": [v.azimuth, v.elevation],
+        "fov": v.fov,
+        "ortho": v.ortho,
+        "size": [v.width, v.height],
+        "features": opts.features.iter().map(|k| k.name()).collect::<Vec<_>>(),
+        "crease": [opts.crease.0, opts.crease.1],
+        "curvature": opts.curvature,
+        "cap-threshold": opts.cap_threshold,
+        "pit-threshold": opts.pit_threshold,
+        "graph": opts.graph,
+        "seed": opts.seed,
+        "order": opts.order,
+        "offset": opts.offset,
+        "hidden": opts.hidden,
+        "min-weight": opts.min_weight,
+        "weight-scale": opts.weight_scale,
+        "supersample": opts.supersample,
+        "reference-curvature": w_ref,
+        "camera": {
+            "centre": a.bounds.0,
+            "radius": a.bounds.1,
+            "eye": a.camera.eye,
+            "right": a.camera.right,
+            "up": a.camera.up,
+            "forward": a.camera.forward,
+            "k": a.camera.k,
+        },
+    })
+}

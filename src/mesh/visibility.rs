@@ -1,0 +1,307 @@
+//! Visibility of chains against the Z-buffer (§3.5), in screen space.
+//!
+//! Each chain edge is sampled about once per Z-buffer sample along its
+//! projection. A sample is the chain point moved by the §3.5 offset along
+//! the interpolated vertex normal, p + δ·R·N (Rössl et al.: a crease or cap
+//! comes toward the viewer, a silhouette moves off the surface sideways),
+//! projected, and compared with the buffer: it is **visible** when its depth
+//! is at most the largest depth of the 3×3 samples around it (times
+//! 1 + 10⁻⁵), **hidden** when it is behind, and **out** when it falls off
+//! the canvas or behind the eye. Runs of equal state become strokes; a run
+//! boundary lies halfway between the two samples that differ. The offset
+//! only moves the depth test: strokes are drawn at the chain's own
+//! projected positions, so they lie exactly on the `source` render.
+
+use super::camera::Camera;
+use super::chain::Chain;
+use super::zbuffer::DepthBuffer;
+use kurbo::Point;
+
+/// A piece of a chain with one visibility, ready to become a stroke.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// Screen points: the run's end points and the chain vertices between.
+    pub points: Vec<Point>,
+    /// |w| at each point (interpolated at the ends).
+    pub weights: Vec<f32>,
+    /// The whole closed chain, visible or hidden as one loop.
+    pub closed: bool,
+    /// Not occluded.
+    pub visible: bool,
+}
+
+/// What [`split_runs`] needs to know about the mesh and the view.
+pub struct Scene<'a> {
+    /// Vertex positions.
+    pub positions: &'a [[f32; 3]],
+    /// Unit vertex normals.
+    pub normals: &'a [[f32; 3]],
+    /// Curvature w per vertex.
+    pub curvature: &'a [f32],
+    /// The camera.
+    pub camera: &'a Camera,
+    /// The Z-buffer.
+    pub zbuffer: &'a DepthBuffer,
+    /// World-space offset δ·R.
+    pub offset: f64,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum State {
+    Visible,
+    Hidden,
+    Out,
+}
+
+impl Scene<'_> {
+    fn pos(&self, v: u32) -> [f64; 3] {
+        self.positions[v as usize].map(f64::from)
+    }
+
+    /// The depth-test point of vertex v.
+    fn lifted(&self, v: u32) -> [f64; 3] {
+        let p = self.pos(v);
+        let n = self.normals[v as usize];
+        [0, 1, 2].map(|i| p[i] + self.offset * f64::from(n[i]))
+    }
+
+    fn state(&self, q: [f64; 3]) -> State {
+        let Some([x, y, z]) = self.camera.project(q) else {
+            return State::Out;
+        };
+        let (w, h) = (f64::from(self.camera.width), f64::from(self.camera.height));
+        if !(0.0..w).contains(&x) || !(0.0..h).contains(&y) {
+            return State::Out;
+        }
+        if self.zbuffer.visible(x, y, z) {
+            State::Visible
+        } else {
+            State::Hidden
+        }
+    }
+}
+
+fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
+    [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]))
+}
+
+/// Splits `chain` into visible runs (and hidden ones when `keep_hidden`).
+pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
+    let v = &chain.vertices;
+    let n = v.len();
+    if n < 2 {
+        return Vec::new();
+    }
+    let segs = if chain.closed { n } else { n - 1 };
+    let s = f64::from(scene.zbuffer.scale);
+    // (parameter, state) samples; parameter i + t along segment i.
+    let mut samples: Vec<(f64, State)> = Vec::with_capacity(segs * 4);
+    for i in 0..segs {
+        let (a, b) = (v[i], v[(i + 1) % n]);
+        let (la, lb) = (scene.lifted(a), scene.lifted(b));
+        let len = match (scene.camera.project(la), scene.camera.project(lb)) {
+            (Some(p), Some(q)) => ((p[0] - q[0]).hypot(p[1] - q[1]) * s).min(1e5),
+            _ => 1.0,
+        };
+        let k = len.ceil().max(1.0) as usize;
+        for j in 0..k {
+            let t = j as f64 / k as f64;
+            samples.push((i as f64 + t, scene.state(lerp(la, lb, t))));
+        }
+    }
+    if !chain.closed {
+        samples.push((segs as f64, scene.state(scene.lifted(v[n - 1]))));
+    }
+    // Group equal states into parameter intervals.
+    let mut groups: Vec<(f64, f64, State)> = Vec::new();
+    for (k, &(u, st)) in samples.iter().enumerate() {
+        match groups.last_mut() {
+            Some(g) if g.2 == st => g.1 = u,
+            _ => {
+                let start = if k == 0 {
+                    u
+                } else {
+                    0.5 * (samples[k - 1].0 + u)
+                };
+                if let Some(g) = groups.last_mut() {
+                    g.1 = start;
+                }
+                groups.push((start, u, st));
+            }
+        }
+    }
+    if chain.closed {
+        if groups.len() == 1 {
+            let st = groups[0].2;
+            if st == State::Out || (st == State::Hidden && !keep_hidden) {
+                return Vec::new();
+            }
+            return run_points(chain, scene, 0.0, n as f64)
+                .map(|(points, weights)| Run {
+                    points,
+                    weights,
+                    closed: true,
+                    visible: st == State::Visible,
+                })
+                .into_iter()
+                .collect();
+        }
+        // The last group runs on to the end of the loop; it joins the first
+        // when both have the same state.
+        let last = groups.len() - 1;
+        let wrap_end = 0.5 * (samples[samples.len() - 1].0 + n as f64);
+        groups[last].1 = wrap_end;
+        if groups[0].2 == groups[last].2 {
+            let first = groups.remove(0);
+            let l = groups.last_mut().expect("two groups or more");
+            l.1 = first.1 + n as f64;
+        } else {
+            groups[0].0 = wrap_end - n as f64;
+        }
+    }
+    groups
+        .into_iter()
+        .filter(|g| g.2 == State::Visible || (keep_hidden && g.2 == State::Hidden))
+        .filter_map(|(a, b, st)| {
+            run_points(chain, scene, a, b).map(|(points, weights)| Run {
+                points,
+                weights,
+                closed: false,
+                visible: st == State::Visible,
+            })
+        })
+        .collect()
+}
+
+/// Screen points and weights of the chain between parameters `a < b`
+/// (they may pass the end of a closed chain, or start before 0).
+fn run_points(chain: &Chain, scene: &Scene, a: f64, b: f64) -> Option<(Vec<Point>, Vec<f32>)> {
+    let v = &chain.vertices;
+    let n = v.len();
+    let at = |u: f64| -> Option<(Point, f32)> {
+        let seg = u.floor();
+        let t = u - seg;
+        let i = (seg as isize).rem_euclid(n as isize) as usize;
+        let j = if chain.closed {
+            (i + 1) % n
+        } else {
+            (i + 1).min(n - 1)
+        };
+        let p = lerp(scene.pos(v[i]), scene.pos(v[j]), t);
+        let q = scene.camera.project(p)?;
+        let (wi, wj) = (
+            scene.curvature[v[i] as usize],
+            scene.curvature[v[j] as usize],
+        );
+        Some((Point::new(q[0], q[1]), (wi + t as f32 * (wj - wi)).abs()))
+    };
+    let mut points = Vec::new();
+    let mut weights = Vec::new();
+    let mut push = |pw: Option<(Point, f32)>| -> Option<()> {
+        let (p, w) = pw?;
+        points.push(p);
+        weights.push(w);
+        Some(())
+    };
+    if chain.closed && a == 0.0 && b == n as f64 {
+        for i in 0..n {
+            push(at(i as f64))?;
+        }
+        return Some((points, weights));
+    }
+    push(at(a))?;
+    let mut k = a.floor() + 1.0;
+    while k < b {
+        push(at(k))?;
+        k += 1.0;
+    }
+    push(at(b))?;
+    Some((points, weights))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::camera::View;
+
+    /// A 3-segment chain along x at depth 10 seen straight on, with a
+    /// blocker covering the middle third of the canvas when `blocked`.
+    fn setup(blocked: bool) -> (Vec<[f32; 3]>, Camera, DepthBuffer) {
+        let view = View {
+            ortho: true,
+            width: 60,
+            height: 60,
+            azimuth: 0.0,
+            elevation: 0.0,
+            ..View::default()
+        };
+        let cam = Camera::look_at([0.0, 0.0, 10.0], [0.0; 3], &view, 1.0);
+        let pts = vec![
+            [-0.9, 0.0, 0.0],
+            [-0.3, 0.0, 0.0],
+            [0.3, 0.0, 0.0],
+            [0.9, 0.0, 0.0],
+        ];
+        let verts: Vec<[f32; 3]> = if blocked {
+            vec![
+                [25.0, 0.0, 5.0],
+                [35.0, 0.0, 5.0],
+                [25.0, 60.0, 5.0],
+                [35.0, 60.0, 5.0],
+            ]
+        } else {
+            Vec::new()
+        };
+        let tris: Vec<[u32; 3]> = if blocked {
+            vec![[0, 1, 2], [1, 3, 2]]
+        } else {
+            Vec::new()
+        };
+        let (zb, _) = DepthBuffer::render(&verts, &tris, 60, 60, 2, true, &[0, 0]);
+        (pts, cam, zb)
+    }
+
+    fn runs(blocked: bool, hidden: bool) -> Vec<Run> {
+        let (pts, cam, zb) = setup(blocked);
+        let normals = vec![[0.0, 0.0, 1.0]; 4];
+        let w = vec![1.0; 4];
+        let scene = Scene {
+            positions: &pts,
+            normals: &normals,
+            curvature: &w,
+            camera: &cam,
+            zbuffer: &zb,
+            offset: 0.01,
+        };
+        let chain = Chain {
+            vertices: vec![0, 1, 2, 3],
+            closed: false,
+        };
+        split_runs(&chain, &scene, hidden)
+    }
+
+    #[test]
+    fn unoccluded_chain_is_one_run_through_its_vertices() {
+        let r = runs(false, false);
+        assert_eq!(r.len(), 1);
+        assert_eq!(r[0].points.len(), 4);
+        assert!(r[0].visible);
+    }
+
+    #[test]
+    fn blocker_splits_the_chain_and_hidden_part_is_kept_on_request() {
+        let r = runs(true, false);
+        assert_eq!(r.len(), 2);
+        assert!(r.iter().all(|r| r.visible));
+        // The gap is the blocker's extent x ∈ [25, 35] px.
+        assert!(
+            (r[0].points.last().unwrap().x - 25.0).abs() < 1.0,
+            "{:?}",
+            r[0].points
+        );
+        assert!((r[1].points[0].x - 35.0).abs() < 1.0);
+        let h = runs(true, true);
+        assert_eq!(h.len(), 3);
+        assert!(!h[1].visible);
+    }
+}
