@@ -17,19 +17,45 @@ fn cases() -> Vec<(&'static str, Vec<u8>, &'static str)> {
     vec![
         ("empty.obj", Vec::new(), "empty"),
         ("blank.obj", b"\n  \n".to_vec(), "empty"),
-        ("range.obj", format!("{tri}f 1 2 9\n").into_bytes(), "line 4"),
+        (
+            "range.obj",
+            format!("{tri}f 1 2 9\n").into_bytes(),
+            "line 4",
+        ),
         ("zero.obj", format!("{tri}f 0 1 2\n").into_bytes(), "line 4"),
-        ("negative.obj", format!("{tri}f 1 2 -7\n").into_bytes(), "line 4"),
-        ("nan.obj", b"v 0 0 0\nv NaN 0 0\nv 0 1 0\nf 1 2 3\n".to_vec(), "line 2"),
-        ("inf.obj", b"v 0 0 0\nv 1 0 0\nv 0 -inf 0\nf 1 2 3\n".to_vec(), "line 3"),
-        ("word.obj", b"v 0 0 0\nv 1 zero 0\nv 0 1 0\nf 1 2 3\n".to_vec(), "line 2"),
+        (
+            "negative.obj",
+            format!("{tri}f 1 2 -7\n").into_bytes(),
+            "line 4",
+        ),
+        (
+            "nan.obj",
+            b"v 0 0 0\nv NaN 0 0\nv 0 1 0\nf 1 2 3\n".to_vec(),
+            "line 2",
+        ),
+        (
+            "inf.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 -inf 0\nf 1 2 3\n".to_vec(),
+            "line 3",
+        ),
+        (
+            "word.obj",
+            b"v 0 0 0\nv 1 zero 0\nv 0 1 0\nf 1 2 3\n".to_vec(),
+            "line 2",
+        ),
         ("noface.obj", tri.as_bytes().to_vec(), "no faces"),
         (
             "binary.obj",
-            vec![0x7f, b'E', b'L', b'F', 2, 1, 1, 0, 0, 0, 0xff, 0xfe, b'\n', 3],
+            vec![
+                0x7f, b'E', b'L', b'F', 2, 1, 1, 0, 0, 0, 0xff, 0xfe, b'\n', 3,
+            ],
             "binary",
         ),
-        ("flat.obj", format!("{tri}v 2 0 0\nf 1 2 4\n").into_bytes(), "degenerate"),
+        (
+            "flat.obj",
+            format!("{tri}v 2 0 0\nf 1 2 4\n").into_bytes(),
+            "degenerate",
+        ),
     ]
 }
 
@@ -87,7 +113,11 @@ fn repairs_are_counted_not_fatal() {
     assert_eq!(r.load.welded, 1);
     assert_eq!(r.load.degenerate, 1);
     assert!(r.warnings.iter().any(|w| w.contains("degenerate")));
-    assert!(r.warnings.iter().any(|w| w.contains("non-manifold")), "{:?}", r.warnings);
+    assert!(
+        r.warnings.iter().any(|w| w.contains("non-manifold")),
+        "{:?}",
+        r.warnings
+    );
 }
 
 #[test]
@@ -136,7 +166,8 @@ fn cli_exits_2_with_one_line_and_no_output_on_bad_input() {
 #[test]
 fn cli_draws_an_svg_with_stats_and_hidden_layer() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/meshes/sphere-behind-cube.obj");
+    let scene =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/meshes/sphere-behind-cube.obj");
     let out = dir.path().join("scene.svg");
     let (code, err) = fewlines(&[
         "mesh",

@@ -50,7 +50,9 @@ fn cube_along_a_body_diagonal_has_a_hexagonal_outline_and_three_creases() {
     assert_eq!(sil.len(), 1);
     assert!(sil[0].closed && sil[0].vertices.len() == 6);
 
-    let d = draw_mesh(&fixture("cube-blender.obj"), &opts).unwrap().drawing;
+    let d = draw_mesh(&fixture("cube-blender.obj"), &opts)
+        .unwrap()
+        .drawing;
     let outline: Vec<_> = d.strokes_of(LineKind::Silhouette, true).collect();
     assert_eq!(outline.len(), 1);
     assert!(outline[0].closed);
@@ -222,8 +224,14 @@ fn a_sphere_behind_a_cube_loses_its_hidden_outline() {
         .strokes_of(LineKind::Silhouette, true)
         .flat_map(|s| s.points.iter())
         .collect();
-    assert!(vis.iter().any(|p| right_of_cube(p)), "the sphere's free half");
-    assert!(!vis.iter().any(|p| inside(p)), "no outline seen through the cube");
+    assert!(
+        vis.iter().any(|p| right_of_cube(p)),
+        "the sphere's free half"
+    );
+    assert!(
+        !vis.iter().any(|p| inside(p)),
+        "no outline seen through the cube"
+    );
     assert_eq!(d.strokes_of(LineKind::Silhouette, false).count(), 0);
 
     let hidden = MeshOptions {
@@ -247,11 +255,16 @@ fn identical_seeds_give_identical_bytes_whatever_the_thread_count() {
         ..MeshOptions::default()
     };
     let svg = |seed| {
-        let d = draw_mesh(&fixture("bunny-npm.obj"), &opts(seed)).unwrap().drawing;
+        let d = draw_mesh(&fixture("bunny-npm.obj"), &opts(seed))
+            .unwrap()
+            .drawing;
         fewlines::render::svg::to_string(&d)
     };
     let a = svg(7);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     let b = pool.install(|| svg(7));
     assert!(a == b, "same seed, different bytes");
     assert!(a != svg(8), "the seed should change the random chaining");
@@ -270,7 +283,10 @@ fn the_drawing_carries_source_render_and_provenance() {
             assert_eq!(img.dimensions(), (1024, 1024));
             assert_eq!(img.get_pixel(2, 2).0[0], 255, "white background");
             let centre_ring = img.get_pixel(512 + 300, 512).0[0];
-            assert!((200..255).contains(&centre_ring), "shaded torus {centre_ring}");
+            assert!(
+                (200..255).contains(&centre_ring),
+                "shaded torus {centre_ring}"
+            );
         }
         fewlines::SourceImage::None => panic!("no source render"),
     }

@@ -41,10 +41,10 @@ pub struct MeshArgs {
     pub curvature: CurvatureArg,
     /// Cap threshold τ_cap: a vertex is convex when w > τ_cap (w in units of 1/R;
     /// a sphere has w = 1).
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = 4.0)]
     pub cap_threshold: f32,
     /// Pit threshold τ_pit: a vertex is concave when w < −τ_pit.
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = 8.0)]
     pub pit_threshold: f32,
     /// Chaining graphs G (§3.2): undirected (fewer, longer chains) or directed
     /// (random edge directions: more, shorter chains, a looser drawing).

@@ -64,9 +64,10 @@ pub struct MeshOptions {
     pub crease: (f64, f64),
     /// Curvature estimator for caps, pits and weights (default Turk).
     pub curvature: Estimator,
-    /// τ_cap: convex when w > τ_cap (w in units of 1/R; default 3).
+    /// τ_cap: convex when w > τ_cap (w in units of 1/R; default 4).
     pub cap_threshold: f32,
-    /// τ_pit: concave when w < −τ_pit (default 3).
+    /// τ_pit: concave when w < −τ_pit (default 8: Turk's κ_max counts every
+    /// saddle as concave, so scanned meshes need a higher pit threshold).
     pub pit_threshold: f32,
     /// Undirected or directed chaining graphs (default undirected).
     pub graph: GraphKind,
@@ -94,8 +95,8 @@ impl Default for MeshOptions {
             features: MESH_KINDS.to_vec(),
             crease: (45.0, 180.0),
             curvature: Estimator::Turk,
-            cap_threshold: 3.0,
-            pit_threshold: 3.0,
+            cap_threshold: 4.0,
+            pit_threshold: 8.0,
             graph: GraphKind::Undirected,
             seed: 0,
             order: 3,
