@@ -1,3 +1,5 @@
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
 //! Image pipeline benches: the fields (gradient → L, f, b) and the whole
 //! drawing, on the shared photographs (skipped if they are absent).
 
@@ -6,7 +8,9 @@ use fewlines::raster::{self, fields, gradient, load, ImageOptions};
 use std::path::Path;
 
 fn photo(name: &str, side: u32) -> Option<Vec<f32>> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/images").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data/images")
+        .join(name);
     let img = image::open(path).ok()?;
     let img = img.resize_exact(side, side, image::imageops::FilterType::Triangle);
     Some(load::luminance(&img))
@@ -24,7 +28,9 @@ fn benches(c: &mut Criterion) {
         group.sample_size(10);
         group.bench_function("gradient", |b| b.iter(|| gradient::sobel(&lum, s, s)));
         let grad = gradient::sobel(&lum, s, s);
-        group.bench_function("fields", |b| b.iter(|| fields::compute_fields(&grad, &opts.fields)));
+        group.bench_function("fields", |b| {
+            b.iter(|| fields::compute_fields(&grad, &opts.fields))
+        });
         group.bench_function("gradient+fields", |b| {
             b.iter(|| fields::compute_fields(&gradient::sobel(&lum, s, s), &opts.fields))
         });

@@ -125,16 +125,28 @@ pub fn run(args: &ImageArgs) -> Result<()> {
     if !batch {
         Format::from_path(&args.output)?;
         refuse_overwriting_inputs(&args.inputs, &args.output)?;
-        return draw_one(&args.inputs[0], &args.output, &opts, args.debug_dir.as_deref());
+        return draw_one(
+            &args.inputs[0],
+            &args.output,
+            &opts,
+            args.debug_dir.as_deref(),
+        );
     }
-    std::fs::create_dir_all(&args.output)
-        .map_err(|e| UsageError(format!("{}: cannot create directory: {e}", args.output.display())))?;
+    std::fs::create_dir_all(&args.output).map_err(|e| {
+        UsageError(format!(
+            "{}: cannot create directory: {e}",
+            args.output.display()
+        ))
+    })?;
     let jobs: Vec<(PathBuf, PathBuf)> = args
         .inputs
         .iter()
         .map(|input| {
             let stem = input.file_stem().unwrap_or_default().to_string_lossy();
-            (input.clone(), args.output.join(format!("{stem}.{}", args.format)))
+            (
+                input.clone(),
+                args.output.join(format!("{stem}.{}", args.format)),
+            )
         })
         .collect();
     let mut targets: Vec<&PathBuf> = jobs.iter().map(|j| &j.1).collect();
@@ -180,7 +192,11 @@ pub fn run(args: &ImageArgs) -> Result<()> {
         eprintln!("fewlines: {line}");
     }
     let (code, last) = failures.last().cloned().unwrap_or_default();
-    let summary = format!("{last} ({} of {} inputs failed)", failures.len(), jobs.len());
+    let summary = format!(
+        "{last} ({} of {} inputs failed)",
+        failures.len(),
+        jobs.len()
+    );
     if code == 2 {
         Err(UsageError(summary).into())
     } else {

@@ -36,7 +36,12 @@ pub fn sample_points(points: &[[f32; 2]], normals: &[[f32; 2]], closed: bool) ->
     let mut last = 0;
     let mut cumulative = 0.0;
     for i in 0..n - 1 {
-        cumulative += sampling_cost(dist(points[i], points[i + 1]), normals[i], normals[i + 1], normals[last]);
+        cumulative += sampling_cost(
+            dist(points[i], points[i + 1]),
+            normals[i],
+            normals[i + 1],
+            normals[last],
+        );
         if cumulative > threshold || i + 1 - last >= REGULAR_SAMPLE_EVERY {
             kept.push(i + 1);
             last = i + 1;
@@ -45,7 +50,10 @@ pub fn sample_points(points: &[[f32; 2]], normals: &[[f32; 2]], closed: bool) ->
     }
     if closed {
         // The closing point is the first one; drop a sample crowding it.
-        if kept.len() > 3 && n - 1 - kept[kept.len() - 1] == 0 && dist(points[n - 1], points[0]) < 1.5 {
+        if kept.len() > 3
+            && n - 1 - kept[kept.len() - 1] == 0
+            && dist(points[n - 1], points[0]) < 1.5
+        {
             kept.pop();
         }
     } else if last != n - 1 {
@@ -66,7 +74,9 @@ mod tests {
         assert_eq!(sparse[0], 0);
         assert_eq!(*sparse.last().unwrap(), 59);
         // Never more than 10 points apart, never every point.
-        assert!(sparse.windows(2).all(|w| w[1] - w[0] <= REGULAR_SAMPLE_EVERY));
+        assert!(sparse
+            .windows(2)
+            .all(|w| w[1] - w[0] <= REGULAR_SAMPLE_EVERY));
         assert!(sparse.len() < 15, "{sparse:?}");
 
         let turning: Vec<[f32; 2]> = (0..60).map(|k| [k as f32, 0.0]).collect();
@@ -77,7 +87,12 @@ mod tests {
             })
             .collect();
         let dense = sample_points(&turning, &turning_normals, false);
-        assert!(dense.len() > sparse.len(), "{} vs {}", dense.len(), sparse.len());
+        assert!(
+            dense.len() > sparse.len(),
+            "{} vs {}",
+            dense.len(),
+            sparse.len()
+        );
     }
 
     #[test]

@@ -47,7 +47,7 @@ pub fn cluster_ridges(ridges: &Ridges, likelihood: &[f32], params: &ClusterParam
         while let Some(i) = stack.pop() {
             members.push(i);
             for j in neighbours(i, w, h) {
-                if usable(j) && label[j] == u32::MAX {
+                if usable(j) && label[j] == u32::MAX && along_ridge(ridges, i, j) {
                     label[j] = id;
                     stack.push(j);
                 }
@@ -86,7 +86,12 @@ pub fn cluster_ridges(ridges: &Ridges, likelihood: &[f32], params: &ClusterParam
                     if (dx as f32 * ahead[0] + dy as f32 * ahead[1]) / d < BRIDGE_CONE_COS {
                         continue;
                     }
-                    let cost = link_cost(pe, ridges.normal[end], [x as f32, y as f32], ridges.normal[q]);
+                    let cost = link_cost(
+                        pe,
+                        ridges.normal[end],
+                        [x as f32, y as f32],
+                        ridges.normal[q],
+                    );
                     if cost < params.bridge_cost && best.is_none_or(|(c, _)| cost < c) {
                         best = Some((cost, q));
                     }
@@ -116,6 +121,28 @@ pub fn cluster_ridges(ridges: &Ridges, likelihood: &[f32], params: &ClusterParam
         })
         .collect()
 }
+
+/// Whether neighbouring ridge pixels `i` and `j` trace along one ridge: the
+/// step between them runs within 45° of both ridges' directions and the
+/// ridges turn by less than 60°. Tracing "along the ridge directions"
+/// (§4.2.1) this way keeps a trace from leaking into a crossing ridge.
+fn along_ridge(ridges: &Ridges, i: usize, j: usize) -> bool {
+    let w = ridges.width;
+    let (dx, dy) = (
+        (j % w) as f32 - (i % w) as f32,
+        (j / w) as f32 - (i / w) as f32,
+    );
+    let len = dx.hypot(dy);
+    let (ni, nj) = (ridges.normal[i], ridges.normal[j]);
+    let across = |n: [f32; 2]| (n[0] * dx + n[1] * dy).abs() / len;
+    across(ni) <= TRACE_ACROSS_MAX
+        && across(nj) <= TRACE_ACROSS_MAX
+        && (ni[0] * nj[0] + ni[1] * nj[1]).abs() >= 0.5
+}
+
+/// Largest |n·s| of a tracing step: the sine of 45° plus a little, so that
+/// diagonal steps along a ridge at 0° or 90° still count as along it.
+const TRACE_ACROSS_MAX: f32 = 0.75;
 
 /// The 8-neighbours of pixel `i` inside the image.
 pub fn neighbours(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
@@ -173,7 +200,11 @@ pub fn line_pixels(a: usize, b: usize, w: usize) -> Vec<usize> {
     let steps = (bx - ax).abs().max((by - ay).abs()).ceil() as usize;
     (0..=steps)
         .map(|k| {
-            let t = if steps == 0 { 0.0 } else { k as f32 / steps as f32 };
+            let t = if steps == 0 {
+                0.0
+            } else {
+                k as f32 / steps as f32
+            };
             let x = (ax + (bx - ax) * t).round() as usize;
             let y = (ay + (by - ay) * t).round() as usize;
             y * w + x

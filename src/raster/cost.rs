@@ -34,7 +34,10 @@ mod tests {
         let along = link_cost([0.0, 0.0], n, [1.0, 0.0], n);
         let across = link_cost([0.0, 0.0], n, [0.0, 1.0], n);
         let diagonal = link_cost([0.0, 0.0], n, [1.0, 1.0], n);
-        assert!(along < across && along < diagonal, "{along} {diagonal} {across}");
+        assert!(
+            along < across && along < diagonal,
+            "{along} {diagonal} {across}"
+        );
         assert!((across - 0.5).abs() < 1e-6, "l² = 1, δ = 1/2, |n·s| = 1");
     }
 

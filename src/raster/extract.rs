@@ -21,13 +21,14 @@ pub struct PixelPath {
 /// If a second path joins the pair away from the first, the cluster is a
 /// loop and the stroke is closed. With `branches`, the pixels left away from
 /// the stroke are extracted again, for every remaining part of at least
-/// `min_pixels` pixels (a cluster shaped like a T gives two strokes; the
-/// paper keeps one stroke a cluster).
+/// `min_pixels` pixels that holds a pixel with L ≥ T_h (`seed`), as a
+/// cluster must: a cluster shaped like a T gives two strokes, while weak
+/// ridges that hang on a strong one do not become strokes of their own.
+/// (The paper keeps one stroke a cluster.)
 pub fn extract_strokes(
     cluster: &Cluster,
     ridges: &Ridges,
-    branches: bool,
-    min_pixels: usize,
+    branches: Option<Branches>,
     scratch: &mut Scratch,
 ) -> Vec<PixelPath> {
     let mut out = Vec::new();
@@ -39,7 +40,7 @@ pub fn extract_strokes(
         let Some(path) = main_path(&part, ridges, scratch) else {
             continue;
         };
-        if branches {
+        if let Some(rule) = branches {
             let w = ridges.width;
             scratch.mark(&part, 1);
             // Remove the stroke and a one-pixel band around it.
@@ -50,7 +51,8 @@ pub fn extract_strokes(
                 }
             }
             for rest in scratch.components(&part, ridges) {
-                if rest.len() >= min_pixels {
+                let seeded = rest.iter().any(|&i| rule.likelihood[i] >= rule.seed);
+                if rest.len() >= rule.min_pixels && seeded {
                     work.push(rest);
                 }
             }
@@ -59,6 +61,17 @@ pub fn extract_strokes(
         out.push(path);
     }
     out
+}
+
+/// Which leftovers of a cluster become strokes of their own.
+#[derive(Clone, Copy)]
+pub struct Branches<'a> {
+    /// The likelihood field.
+    pub likelihood: &'a [f32],
+    /// T_h: a leftover needs a pixel at least this strong.
+    pub seed: f32,
+    /// A leftover needs at least this many pixels (T_c).
+    pub min_pixels: usize,
 }
 
 fn main_path(part: &[usize], ridges: &Ridges, scratch: &mut Scratch) -> Option<PixelPath> {
@@ -84,7 +97,10 @@ fn main_path(part: &[usize], ridges: &Ridges, scratch: &mut Scratch) -> Option<P
             Some(second) if first.len() > 4 && second.len() > 4 => {
                 let mut pixels = first;
                 pixels.extend_from_slice(&second[1..second.len() - 1]);
-                PixelPath { pixels, closed: true }
+                PixelPath {
+                    pixels,
+                    closed: true,
+                }
             }
             _ => PixelPath {
                 pixels: first,
@@ -135,7 +151,9 @@ fn convex_hull(part: &[usize], w: usize) -> Vec<usize> {
             Box::new(pts.iter().rev())
         };
         for &p in iter {
-            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0 {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0
+            {
                 hull.pop();
             }
             hull.push(p);
@@ -147,7 +165,12 @@ fn convex_hull(part: &[usize], w: usize) -> Vec<usize> {
 
 /// Dijkstra over the marked pixels (8-neighbourhood) with eq. (5) as the
 /// edge cost; ties are broken by pixel index so the result is deterministic.
-fn cheapest_path(from: usize, to: usize, ridges: &Ridges, scratch: &mut Scratch) -> Option<Vec<usize>> {
+fn cheapest_path(
+    from: usize,
+    to: usize,
+    ridges: &Ridges,
+    scratch: &mut Scratch,
+) -> Option<Vec<usize>> {
     let w = ridges.width;
     let pos = |i: usize| [(i % w) as f32, (i / w) as f32];
     let mut heap = BinaryHeap::new();
@@ -276,7 +299,20 @@ impl Ord for Ordered {
 mod tests {
     use super::*;
 
-    fn ridges_with(w: usize, h: usize, pixels: &[usize], normal: impl Fn(usize) -> [f32; 2]) -> Ridges {
+    fn branches(l: &[f32]) -> Branches<'_> {
+        Branches {
+            likelihood: l,
+            seed: 0.1,
+            min_pixels: 6,
+        }
+    }
+
+    fn ridges_with(
+        w: usize,
+        h: usize,
+        pixels: &[usize],
+        normal: impl Fn(usize) -> [f32; 2],
+    ) -> Ridges {
         let mut r = Ridges {
             width: w,
             height: h,
@@ -297,11 +333,18 @@ mod tests {
         let pixels: Vec<usize> = (2..28).flat_map(|x| [5 * w + x, 6 * w + x]).collect();
         let r = ridges_with(w, 12, &pixels, |_| [0.0, 1.0]);
         let mut s = Scratch::new(w * 12);
-        let paths = extract_strokes(&pixels, &r, true, 6, &mut s);
+        let l = vec![1.0; w * 12];
+        let paths = extract_strokes(&pixels, &r, Some(branches(&l)), &mut s);
         assert_eq!(paths.len(), 1);
         assert!(!paths[0].closed);
         let xs: Vec<usize> = paths[0].pixels.iter().map(|p| p % w).collect();
-        assert_eq!((xs[0].min(*xs.last().unwrap()), xs[0].max(*xs.last().unwrap())), (2, 27));
+        assert_eq!(
+            (
+                xs[0].min(*xs.last().unwrap()),
+                xs[0].max(*xs.last().unwrap())
+            ),
+            (2, 27)
+        );
         assert!(paths[0].pixels.len() <= 28, "about one pixel a column");
     }
 
@@ -321,7 +364,8 @@ mod tests {
             [x / d, y / d]
         });
         let mut s = Scratch::new(w * h);
-        let paths = extract_strokes(&pixels, &r, true, 6, &mut s);
+        let l = vec![1.0; w * h];
+        let paths = extract_strokes(&pixels, &r, Some(branches(&l)), &mut s);
         assert_eq!(paths.len(), 1);
         assert!(paths[0].closed);
         let p = &paths[0].pixels;
@@ -332,7 +376,10 @@ mod tests {
             })
             .sum();
         let circumference = 2.0 * std::f32::consts::PI * 12.0;
-        assert!((length - circumference).abs() < 0.1 * circumference, "{length}");
+        assert!(
+            (length - circumference).abs() < 0.1 * circumference,
+            "{length}"
+        );
     }
 
     #[test]
@@ -341,9 +388,25 @@ mod tests {
         let mut pixels: Vec<usize> = (2..38).map(|x| 5 * w + x).collect();
         pixels.extend((6..30).map(|y| y * w + 20));
         pixels.sort_unstable();
-        let r = ridges_with(w, 32, &pixels, |p| if p / w == 5 { [0.0, 1.0] } else { [1.0, 0.0] });
+        let r = ridges_with(w, 32, &pixels, |p| {
+            if p / w == 5 {
+                [0.0, 1.0]
+            } else {
+                [1.0, 0.0]
+            }
+        });
         let mut s = Scratch::new(w * 32);
-        assert_eq!(extract_strokes(&pixels, &r, true, 6, &mut s).len(), 2);
-        assert_eq!(extract_strokes(&pixels, &r, false, 6, &mut s).len(), 1);
+        let mut l = vec![1.0; w * 32];
+        assert_eq!(
+            extract_strokes(&pixels, &r, Some(branches(&l)), &mut s).len(),
+            2
+        );
+        assert_eq!(extract_strokes(&pixels, &r, None, &mut s).len(), 1);
+        // A weak stem is no stroke of its own.
+        (6..30).for_each(|y| l[y * w + 20] = 0.05);
+        assert_eq!(
+            extract_strokes(&pixels, &r, Some(branches(&l)), &mut s).len(),
+            1
+        );
     }
 }

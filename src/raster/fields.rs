@@ -20,6 +20,14 @@ pub const BETA: f32 = 3.5;
 /// suppression of extremes while using the range.
 pub const FEATURE_SCALE_GAIN: f32 = 10.0;
 
+/// E(p_i, h) where no line can be fitted (ĝ_i = 0, or no neighbour with a
+/// like direction): the largest error. Such pixels then count as fully
+/// blurred (b = 1) and of neutral feature scale (f = 1/2), so that in an
+/// image with flat areas the min–max normalisation of §8 is spanned by
+/// real structure, as it is by noise in a photograph, and a crisp synthetic
+/// edge is not mistaken for the blurriest thing in the picture.
+pub const NO_LINE_ERROR: f32 = 1.0;
+
 /// Rows of pixels per parallel work item. Fixed, so that summation order,
 /// and hence every output bit, is the same for any number of threads.
 const BAND_ROWS: usize = 16;
@@ -55,9 +63,9 @@ pub struct Fields {
     pub blurriness: Vec<f32>,
     /// Feature scale f of eq. (10), normalised to [0, 1].
     pub feature_scale: Vec<f32>,
-    /// Fitting error E(p, h_d) of eq. (1); 0 where no line could be fitted.
+    /// Fitting error E(p, h_d) of eq. (1); [`NO_LINE_ERROR`] where no line could be fitted.
     pub error_small: Vec<f32>,
-    /// Fitting error E(p, h_b) of eq. (1); 0 where no line could be fitted.
+    /// Fitting error E(p, h_b) of eq. (1); [`NO_LINE_ERROR`] where no line could be fitted.
     pub error_large: Vec<f32>,
 }
 
@@ -79,7 +87,7 @@ pub fn feature_scale(e_small: f32, e_large: f32) -> f32 {
 /// L with the weights of eqs. (7)–(9):
 /// L(x) = Σ_i ((1 − b_i) ĝ_i (1 − E_d) L_i(x, h_d) + b_i ĝ_i (1 − E_b) L_i(x, h_b)) / h_b².
 /// Pixels with ĝ_i = 0 have no fitted line (every weight of eq. (2) is 0) and
-/// add nothing; their E is taken as 0.
+/// add nothing; their E is [`NO_LINE_ERROR`].
 pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
     let (w, h) = (grad.width, grad.height);
     let (hd, hb) = (params.small_kernel, params.large_kernel);
@@ -106,8 +114,8 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
             let y0 = by0 as i32 - margin;
             let rows = (by1 - by0) as i32 + 2 * margin;
             let mut acc = vec![0.0f32; rows as usize * w];
-            let mut e_small = vec![0.0f32; (by1 - by0) * w];
-            let mut e_large = vec![0.0f32; (by1 - by0) * w];
+            let mut e_small = vec![NO_LINE_ERROR; (by1 - by0) * w];
+            let mut e_large = vec![NO_LINE_ERROR; (by1 - by0) * w];
             let mut fit_scratch = FitScratch::default();
             let mut accum = Accumulator {
                 values: &mut acc,
@@ -124,8 +132,8 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
                         continue;
                     }
                     let (fd, fb) = fit_two(grad, x, y, &small, &large, &mut fit_scratch);
-                    let ed = fd.map_or(0.0, |f| f.error);
-                    let eb = fb.map_or(0.0, |f| f.error);
+                    let ed = fd.map_or(NO_LINE_ERROR, |f| f.error);
+                    let eb = fb.map_or(NO_LINE_ERROR, |f| f.error);
                     let local = (y - by0) * w + x;
                     e_small[local] = ed;
                     e_large[local] = eb;
@@ -201,9 +209,11 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
 pub fn normalise(values: &mut [f32]) {
     let (lo, hi) = values
         .iter()
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
     let span = hi - lo;
-    if !(span > 0.0) {
+    if span.is_nan() || span <= 0.0 {
         values.iter_mut().for_each(|v| *v = 0.0);
         return;
     }
@@ -247,7 +257,9 @@ mod tests {
     #[test]
     fn likelihood_peaks_on_an_edge() {
         let (w, h) = (40, 40);
-        let lum: Vec<f32> = (0..w * h).map(|i| if i % w >= 20 { 0.9 } else { 0.1 }).collect();
+        let lum: Vec<f32> = (0..w * h)
+            .map(|i| if i % w >= 20 { 0.9 } else { 0.1 })
+            .collect();
         let f = compute_fields(&sobel(&lum, w, h), &FieldParams::default());
         let row = 20 * w;
         let best = (0..w).max_by(|&a, &b| f.likelihood[row + a].total_cmp(&f.likelihood[row + b]));
@@ -263,7 +275,10 @@ mod tests {
             .map(|i| (((i % w) as f32 * 0.3).sin() + ((i / w) as f32 * 0.2).cos()) * 0.25 + 0.5)
             .collect();
         let g = sobel(&lum, w, h);
-        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
         let a = one.install(|| compute_fields(&g, &FieldParams::default()));
         let b = compute_fields(&g, &FieldParams::default());
         assert_eq!(a.likelihood, b.likelihood);

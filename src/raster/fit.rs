@@ -202,7 +202,10 @@ fn finish(m: &[f32; 6], radius: f32, scratch: &FitScratch, small: bool) -> Optio
     let offset = n[0] * mx + n[1] * my;
     let mut dist = 0.0f32;
     for (k, &(start, fx0, fy, s_lo, s_hi)) in scratch.rows.iter().enumerate() {
-        let end = scratch.rows.get(k + 1).map_or(scratch.weights.len(), |r| r.0);
+        let end = scratch
+            .rows
+            .get(k + 1)
+            .map_or(scratch.weights.len(), |r| r.0);
         let row = &scratch.weights[start..end];
         if small {
             if s_lo <= s_hi {
@@ -230,7 +233,11 @@ pub fn smallest_eigen(a: f32, b: f32, c: f32) -> (f32, [f32; 2]) {
     let v1 = [b, lambda - a];
     let v2 = [lambda - c, b];
     let (n1, n2) = (v1[0].hypot(v1[1]), v2[0].hypot(v2[1]));
-    let v = if n1 >= n2 { [v1[0] / n1, v1[1] / n1] } else { [v2[0] / n2, v2[1] / n2] };
+    let v = if n1 >= n2 {
+        [v1[0] / n1, v1[1] / n1]
+    } else {
+        [v2[0] / n2, v2[1] / n2]
+    };
     if n1.max(n2) <= f32::EPSILON * (a.abs() + c.abs()).max(f32::MIN_POSITIVE) {
         // Isotropic: every direction is an eigenvector.
         return (lambda, if a <= c { [1.0, 0.0] } else { [0.0, 1.0] });
@@ -269,7 +276,9 @@ mod tests {
         // A vertical step at x = 10: the fitted line is vertical (normal ±x),
         // its centre lies on the step, and E is far below 1.
         let (w, h) = (21, 21);
-        let lum: Vec<f32> = (0..w * h).map(|i| if i % w >= 10 { 1.0 } else { 0.0 }).collect();
+        let lum: Vec<f32> = (0..w * h)
+            .map(|i| if i % w >= 10 { 1.0 } else { 0.0 })
+            .collect();
         let g = sobel(&lum, w, h);
         let fit = fit_line(&g, 10, 10, &Disk::new(7.0)).unwrap();
         assert!(fit.normal[0].abs() > 0.999, "{fit:?}");
@@ -283,7 +292,9 @@ mod tests {
     #[test]
     fn corner_fits_worse_than_straight_edge() {
         let (w, h) = (21, 21);
-        let straight: Vec<f32> = (0..w * h).map(|i| if i % w >= 10 { 1.0 } else { 0.0 }).collect();
+        let straight: Vec<f32> = (0..w * h)
+            .map(|i| if i % w >= 10 { 1.0 } else { 0.0 })
+            .collect();
         let corner: Vec<f32> = (0..w * h)
             .map(|i| if i % w >= 10 && i / w >= 10 { 1.0 } else { 0.0 })
             .collect();

@@ -48,13 +48,18 @@ pub fn decode_image(path: &Path, bytes: Vec<u8>, limits: &ImageLimits) -> Result
     let bad = |cause: String| Error::bad_input(path, cause);
     let format = image::guess_format(&bytes)
         .map_err(|_| bad("not an image (unrecognised format)".into()))?;
+    // The header is read with no size limit (it allocates nothing), so that
+    // an oversized image is refused below with its real size.
+    let mut header_limits = image::Limits::default();
+    header_limits.max_image_width = None;
+    header_limits.max_image_height = None;
     let mut reader = ImageReader::with_format(Cursor::new(&bytes), format);
+    reader.limits(header_limits);
     let mut decode_limits = image::Limits::default();
     decode_limits.max_image_width = Some(limits.max_side);
     decode_limits.max_image_height = Some(limits.max_side);
     // Enough for the pixel budget at 16 bits × 4 channels, and no more.
     decode_limits.max_alloc = Some(limits.max_pixels.saturating_mul(8).max(1 << 20));
-    reader.limits(decode_limits.clone());
     let (w, h) = reader
         .into_dimensions()
         .map_err(|e| bad(format!("cannot read {format:?} header: {e}")))?;
@@ -83,12 +88,18 @@ pub fn decode_image(path: &Path, bytes: Vec<u8>, limits: &ImageLimits) -> Result
 
 fn check_size(path: &Path, w: u32, h: u32, limits: &ImageLimits) -> Result<()> {
     if w == 0 || h == 0 {
-        return Err(Error::bad_input(path, format!("image has no pixels ({w}x{h})")));
+        return Err(Error::bad_input(
+            path,
+            format!("image has no pixels ({w}x{h})"),
+        ));
     }
     if w > limits.max_side || h > limits.max_side {
         return Err(Error::bad_input(
             path,
-            format!("image is {w}x{h}, over the limit of {} px a side", limits.max_side),
+            format!(
+                "image is {w}x{h}, over the limit of {} px a side",
+                limits.max_side
+            ),
         ));
     }
     if u64::from(w) * u64::from(h) > limits.max_pixels {
@@ -160,7 +171,8 @@ mod tests {
 
     fn png_bytes(img: DynamicImage) -> Vec<u8> {
         let mut out = Vec::new();
-        img.write_to(&mut Cursor::new(&mut out), ImageFormat::Png).unwrap();
+        img.write_to(&mut Cursor::new(&mut out), ImageFormat::Png)
+            .unwrap();
         out
     }
 
@@ -196,7 +208,9 @@ mod tests {
     #[test]
     fn empty_and_garbage_files_are_bad_input() {
         let limits = ImageLimits::default();
-        let empty = decode_image(Path::new("e.png"), vec![], &limits).err().unwrap();
+        let empty = decode_image(Path::new("e.png"), vec![], &limits)
+            .err()
+            .unwrap();
         assert!(empty.is_bad_input() && empty.to_string().contains("empty"));
         let junk = decode_image(Path::new("j.png"), b"hello world".to_vec(), &limits)
             .err()
@@ -204,14 +218,17 @@ mod tests {
         assert!(junk.to_string().contains("not an image"));
         let mut truncated = png_bytes(DynamicImage::new_rgb8(64, 64));
         truncated.truncate(truncated.len() / 2);
-        let cut = decode_image(Path::new("t.png"), truncated, &limits).err().unwrap();
+        let cut = decode_image(Path::new("t.png"), truncated, &limits)
+            .err()
+            .unwrap();
         assert!(cut.is_bad_input(), "{cut}");
     }
 
     #[test]
     fn png_sources_are_embedded_as_they_are() {
         let bytes = png_bytes(DynamicImage::new_luma16(4, 4));
-        let loaded = decode_image(Path::new("a.png"), bytes.clone(), &ImageLimits::default()).unwrap();
+        let loaded =
+            decode_image(Path::new("a.png"), bytes.clone(), &ImageLimits::default()).unwrap();
         match loaded.source {
             SourceImage::Encoded { mime, bytes: b } => {
                 assert_eq!(mime, "image/png");

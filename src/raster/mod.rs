@@ -18,7 +18,7 @@ pub mod ridge;
 pub mod strokes;
 
 use crate::{Drawing, Provenance, Result, SourceImage};
-use cluster::{ClusterParams, Cluster};
+use cluster::{Cluster, ClusterParams};
 use extract::{PixelPath, Scratch};
 use fields::{FieldParams, Fields};
 use gradient::Gradient;
@@ -116,10 +116,14 @@ pub fn run_from_gradient(luminance: Vec<f32>, gradient: Gradient, opts: &ImageOp
     let ridges = ridge::find_ridges(&fields.likelihood, width, height, opts.ridge_low);
     let clusters = cluster::cluster_ridges(&ridges, &fields.likelihood, &opts.cluster_params());
     let mut scratch = Scratch::new(width * height);
-    let min_pixels = opts.strokes.min_length.ceil() as usize;
+    let branches = opts.branches.then_some(extract::Branches {
+        likelihood: &fields.likelihood,
+        seed: opts.ridge_high,
+        min_pixels: opts.strokes.min_length.ceil() as usize,
+    });
     let paths = clusters
         .iter()
-        .flat_map(|c| extract::extract_strokes(c, &ridges, opts.branches, min_pixels, &mut scratch))
+        .flat_map(|c| extract::extract_strokes(c, &ridges, branches, &mut scratch))
         .collect();
     Stages {
         luminance,
@@ -164,7 +168,10 @@ pub fn draw_image(image: &DynamicImage, opts: &ImageOptions) -> Drawing {
 /// Reads, checks and draws an image file, embedding it as the source.
 pub fn draw_image_file(path: &Path, opts: &ImageOptions) -> Result<(Drawing, Stages)> {
     let loaded = load_image(path, &opts.limits)?;
-    let (w, h) = (loaded.image.width() as usize, loaded.image.height() as usize);
+    let (w, h) = (
+        loaded.image.width() as usize,
+        loaded.image.height() as usize,
+    );
     let stages = run_stages(load::luminance(&loaded.image), w, h, opts);
     let mut drawing = drawing_from_stages(&stages, opts);
     drawing.source = loaded.source;

@@ -18,7 +18,12 @@ pub struct Ridges {
     pub offset: Vec<f32>,
 }
 
-/// Finds ridge pixels of `l` with L > `low` (T_l). The direction across the
+/// Ridges weaker than this share of the strongest are not ridges at all: in
+/// a photograph they are JPEG ringing and quantisation steps, which with
+/// the paper's T_l = 0 would otherwise be traced as parts of real lines.
+pub const RIDGE_NOISE_FLOOR: f32 = 0.02;
+
+/// Finds ridge pixels of `l` with L > max(`low` (T_l), [`RIDGE_NOISE_FLOOR`]). The direction across the
 /// ridge is the eigenvector of the most negative eigenvalue of L's Hessian
 /// (central differences); a pixel is a ridge pixel where that eigenvalue is
 /// negative and L there is at least L one pixel away on either side along
@@ -42,13 +47,14 @@ pub fn find_ridges(l: &[f32], width: usize, height: usize, low: f32) -> Ridges {
         .into_par_iter()
         .map(|i| {
             let v = l[i];
-            if v <= low || v <= 0.0 {
+            if v <= low || v <= RIDGE_NOISE_FLOOR {
                 return (false, [0.0, 0.0], 0.0);
             }
             let (x, y) = ((i % width) as isize, (i / width) as isize);
             let lxx = at(x + 1, y) - 2.0 * v + at(x - 1, y);
             let lyy = at(x, y + 1) - 2.0 * v + at(x, y - 1);
-            let lxy = 0.25 * (at(x + 1, y + 1) - at(x + 1, y - 1) - at(x - 1, y + 1) + at(x - 1, y - 1));
+            let lxy =
+                0.25 * (at(x + 1, y + 1) - at(x + 1, y - 1) - at(x - 1, y + 1) + at(x - 1, y - 1));
             // Most negative eigenvalue = smallest eigenvalue of the Hessian.
             let (lambda, n) = super::fit::smallest_eigen(lxx, lxy, lyy);
             if lambda >= 0.0 {

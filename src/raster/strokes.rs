@@ -71,7 +71,12 @@ pub fn stroke_opacity(b: f32, p: &StrokeParams) -> f32 {
 
 /// Turns a pixel path into a stroke, or `None` if it is shorter than T_c,
 /// below f_l (unless kept) or fully transparent.
-pub fn build_stroke(path: &PixelPath, ridges: &Ridges, fields: &Fields, p: &StrokeParams) -> Option<Stroke> {
+pub fn build_stroke(
+    path: &PixelPath,
+    ridges: &Ridges,
+    fields: &Fields,
+    p: &StrokeParams,
+) -> Option<Stroke> {
     let w = ridges.width;
     let points: Vec<[f32; 2]> = path
         .pixels
@@ -79,7 +84,10 @@ pub fn build_stroke(path: &PixelPath, ridges: &Ridges, fields: &Fields, p: &Stro
         .map(|&i| {
             let n = ridges.normal[i];
             let o = ridges.offset[i];
-            [(i % w) as f32 + 0.5 + o * n[0], (i / w) as f32 + 0.5 + o * n[1]]
+            [
+                (i % w) as f32 + 0.5 + o * n[0],
+                (i / w) as f32 + 0.5 + o * n[1],
+            ]
         })
         .collect();
     let mut length: f32 = points
@@ -94,8 +102,18 @@ pub fn build_stroke(path: &PixelPath, ridges: &Ridges, fields: &Fields, p: &Stro
         return None;
     }
     let count = path.pixels.len() as f32;
-    let f = path.pixels.iter().map(|&i| fields.feature_scale[i]).sum::<f32>() / count;
-    let b = path.pixels.iter().map(|&i| fields.blurriness[i]).sum::<f32>() / count;
+    let f = path
+        .pixels
+        .iter()
+        .map(|&i| fields.feature_scale[i])
+        .sum::<f32>()
+        / count;
+    let b = path
+        .pixels
+        .iter()
+        .map(|&i| fields.blurriness[i])
+        .sum::<f32>()
+        / count;
     let width = stroke_width(f, p)?;
     let opacity = stroke_opacity(b, p);
     if opacity <= 0.0 {
@@ -136,7 +154,10 @@ mod tests {
         assert_eq!(stroke_width(0.9, &p), Some(p.max_width));
         let mid = stroke_width(0.575, &p).unwrap();
         assert!((mid - 0.5 * (p.min_width + p.max_width)).abs() < 1e-5);
-        let keep = StrokeParams { keep_details: true, ..p };
+        let keep = StrokeParams {
+            keep_details: true,
+            ..p
+        };
         assert_eq!(stroke_width(0.1, &keep), Some(p.min_width));
     }
 

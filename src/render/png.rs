@@ -20,12 +20,18 @@ pub fn render(drawing: &Drawing, scale: f32) -> Result<Vec<u8>> {
 pub fn rasterise(svg: &str, scale: f32) -> Result<tiny_skia::Pixmap> {
     let tree = usvg::Tree::from_str(svg, &usvg::Options::default())
         .map_err(|e| Error::BadParameter(format!("cannot parse SVG: {e}")))?;
-    let size = tree.size().to_int_size().scale_by(scale).ok_or_else(|| {
-        Error::BadParameter("cannot render an empty canvas".into())
-    })?;
+    let size = tree
+        .size()
+        .to_int_size()
+        .scale_by(scale)
+        .ok_or_else(|| Error::BadParameter("cannot render an empty canvas".into()))?;
     let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
         .ok_or_else(|| Error::BadParameter("render size is out of range".into()))?;
     pixmap.fill(tiny_skia::Color::WHITE);
-    resvg::render(&tree, tiny_skia::Transform::from_scale(scale, scale), &mut pixmap.as_mut());
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
     Ok(pixmap)
 }

@@ -71,7 +71,9 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
         );
         for kind in LineKind::ALL {
             let members: Vec<usize> = (0..drawing.strokes.len())
-                .filter(|&k| drawing.strokes[k].kind == kind && drawing.strokes[k].visible == visible)
+                .filter(|&k| {
+                    drawing.strokes[k].kind == kind && drawing.strokes[k].visible == visible
+                })
                 .collect();
             if members.is_empty() {
                 continue;
@@ -131,7 +133,9 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
         s.push_str("</g>\n");
     }
     s.push_str("</g>\n");
-    s.push_str("<g id=\"layer-guidance\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\"/>\n");
+    s.push_str(
+        "<g id=\"layer-guidance\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\"/>\n",
+    );
     s.push_str("</svg>\n");
     s
 }
@@ -283,11 +287,18 @@ mod tests {
     #[test]
     fn layers_come_in_contract_order_and_parse_with_usvg() {
         let svg = to_string(&drawing());
-        let at = |label: &str| svg.find(&format!("inkscape:label=\"{label}\"")).unwrap_or(usize::MAX);
+        let at = |label: &str| {
+            svg.find(&format!("inkscape:label=\"{label}\""))
+                .unwrap_or(usize::MAX)
+        };
         assert!(at("source") < at("lines"));
         assert!(at("lines") < at("centerlines"));
         assert!(at("centerlines") < at("guidance"));
-        assert_eq!(at("hidden"), usize::MAX, "no hidden layer without hidden strokes");
+        assert_eq!(
+            at("hidden"),
+            usize::MAX,
+            "no hidden layer without hidden strokes"
+        );
         assert!(svg.contains("id=\"image-0001\""));
         assert!(svg.contains("id=\"image-0001-c\""));
         assert!(svg.contains("data-feature-scale=\"0.625\""));

@@ -1,7 +1,10 @@
 //! Brush outlines: a centre curve with a width profile becomes a filled
 //! outline with tapered or round ends, fitted with few cubic Béziers.
 
-use kurbo::{Arc, BezPath, CubicBez, ParamCurve, ParamCurveArclen, ParamCurveDeriv, PathEl, PathSeg, Point, Vec2};
+use kurbo::{
+    Arc, BezPath, CubicBez, ParamCurve, ParamCurveArclen, ParamCurveDeriv, PathEl, PathSeg, Point,
+    Vec2,
+};
 
 /// How a stroke's ends and width are shaped.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,7 +40,12 @@ impl Centre {
             .map(|s| match s {
                 PathSeg::Cubic(c) => c,
                 PathSeg::Quad(q) => q.raise(),
-                PathSeg::Line(l) => CubicBez::new(l.p0, l.p0.lerp(l.p1, 1.0 / 3.0), l.p0.lerp(l.p1, 2.0 / 3.0), l.p1),
+                PathSeg::Line(l) => CubicBez::new(
+                    l.p0,
+                    l.p0.lerp(l.p1, 1.0 / 3.0),
+                    l.p0.lerp(l.p1, 2.0 / 3.0),
+                    l.p1,
+                ),
             })
             .filter(|c| (c.p3 - c.p0).hypot() > 1e-9 || (c.p1 - c.p0).hypot() > 1e-9)
             .collect();
@@ -50,7 +58,11 @@ impl Centre {
             starts.push(length);
             length += c.arclen(1e-3);
         }
-        (length > 1e-6).then_some(Centre { cubics, starts, length })
+        (length > 1e-6).then_some(Centre {
+            cubics,
+            starts,
+            length,
+        })
     }
 
     /// Segment index and local parameter of global parameter t ∈ [0, 1].
@@ -114,7 +126,11 @@ fn gentle_pieces(
 /// One side of the outline: each piece's control points moved along the
 /// piece's end normals by the half-width at their parameter. One cubic per
 /// piece, so the outline has as few nodes as the centre line.
-fn offset_side(pieces: &[(CubicBez, f64, f64)], half_width: &dyn Fn(f64) -> f64, side: f64) -> BezPath {
+fn offset_side(
+    pieces: &[(CubicBez, f64, f64)],
+    half_width: &dyn Fn(f64) -> f64,
+    side: f64,
+) -> BezPath {
     let mut out = BezPath::new();
     for (i, (c, t0, t1)) in pieces.iter().enumerate() {
         let (n0, n1) = (normal_at(c, 0.0) * side, normal_at(c, 1.0) * side);
@@ -136,7 +152,13 @@ fn offset_side(pieces: &[(CubicBez, f64, f64)], half_width: &dyn Fn(f64) -> f64,
 /// `profile` (see [`crate::Stroke::profile`]) and the brush's end shape.
 /// Closed curves give a ring (outer and inner loops of opposite winding, so
 /// the nonzero rule leaves the inside empty).
-pub fn outline(curve: &BezPath, width: f64, profile: &[f32], closed: bool, brush: &Brush) -> BezPath {
+pub fn outline(
+    curve: &BezPath,
+    width: f64,
+    profile: &[f32],
+    closed: bool,
+    brush: &Brush,
+) -> BezPath {
     let Some(centre) = Centre::new(curve) else {
         return BezPath::new();
     };
@@ -235,13 +257,19 @@ mod tests {
 
     #[test]
     fn round_ended_outline_is_a_stadium() {
-        let brush = Brush { taper: 0.0, ..Brush::default() };
+        let brush = Brush {
+            taper: 0.0,
+            ..Brush::default()
+        };
         let out = outline(&straight(20.0), 4.0, &[], false, &brush);
         let area = out.area().abs();
         let expected = 20.0 * 4.0 + std::f64::consts::PI * 4.0;
         assert!((area - expected).abs() < 0.5, "{area} vs {expected}");
         let bbox = out.bounding_box();
-        assert!((bbox.x0 + 2.0).abs() < 0.1 && (bbox.x1 - 22.0).abs() < 0.1, "{bbox:?}");
+        assert!(
+            (bbox.x0 + 2.0).abs() < 0.1 && (bbox.x1 - 22.0).abs() < 0.1,
+            "{bbox:?}"
+        );
         assert!((bbox.height() - 4.0).abs() < 0.1);
     }
 
@@ -252,16 +280,26 @@ mod tests {
         let area = out.area().abs();
         assert!(area < 40.0 * 4.0 && area > 0.6 * 40.0 * 4.0, "{area}");
         let bbox = out.bounding_box();
-        assert!(bbox.x0 > -1e-6 && bbox.x1 < 40.0 + 1e-6, "no caps beyond the ends");
+        assert!(
+            bbox.x0 > -1e-6 && bbox.x1 < 40.0 + 1e-6,
+            "no caps beyond the ends"
+        );
         let segments = out.segments().count();
         assert!(segments <= 16, "few nodes: {segments}");
     }
 
     #[test]
     fn profile_scales_width() {
-        let brush = Brush { taper: 0.0, ..Brush::default() };
-        let thin = outline(&straight(20.0), 4.0, &[0.5, 0.5], false, &brush).area().abs();
-        let full = outline(&straight(20.0), 4.0, &[], false, &brush).area().abs();
+        let brush = Brush {
+            taper: 0.0,
+            ..Brush::default()
+        };
+        let thin = outline(&straight(20.0), 4.0, &[0.5, 0.5], false, &brush)
+            .area()
+            .abs();
+        let full = outline(&straight(20.0), 4.0, &[], false, &brush)
+            .area()
+            .abs();
         assert!(thin < 0.6 * full);
         assert_eq!(profile_at(&[0.0, 1.0], 0.25), 0.25);
     }
@@ -272,6 +310,9 @@ mod tests {
         let ring = outline(&circle, 2.0, &[], true, &Brush::default());
         let area = ring.area().abs();
         let expected = std::f64::consts::PI * (11.0f64.powi(2) - 9.0f64.powi(2));
-        assert!((area - expected).abs() < 0.05 * expected, "{area} vs {expected}");
+        assert!(
+            (area - expected).abs() < 0.05 * expected,
+            "{area} vs {expected}"
+        );
     }
 }
