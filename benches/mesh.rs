@@ -1,3 +1,5 @@
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
 //! Mesh pipeline benches (issue 3): the 69k-triangle Stanford bunny at
 //! 1024² with all five feature types, and the same bunny subdivided twice
 //! (1.1M triangles) to show that cost grows linearly.

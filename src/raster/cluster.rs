@@ -2,6 +2,7 @@
 
 use super::cost::link_cost;
 use super::ridge::Ridges;
+use rayon::prelude::*;
 
 /// Clustering thresholds.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,51 +58,57 @@ pub fn cluster_ridges(ridges: &Ridges, likelihood: &[f32], params: &ClusterParam
         components.push(members);
     }
 
-    let mut sets = UnionFind::new(components.len());
-    let mut bridge_pixels: Vec<(usize, Vec<usize>)> = Vec::new();
+    // Search every trace end for a bridge, in parallel; apply the bridges in
+    // component order so the result does not depend on the thread count.
     let r = params.bridge_radius.floor() as isize;
-    for (id, members) in components.iter().enumerate() {
-        for &end in members {
-            let Some(ahead) = end_direction(end, id as u32, &label, w, h) else {
-                continue;
-            };
-            let (ex, ey) = ((end % w) as isize, (end / w) as isize);
-            let pe = [ex as f32, ey as f32];
-            let mut best: Option<(f32, usize)> = None;
-            for dy in -r..=r {
-                for dx in -r..=r {
-                    let (x, y) = (ex + dx, ey + dy);
-                    if x < 0 || y < 0 || x >= w as isize || y >= h as isize {
-                        continue;
-                    }
-                    let d2 = (dx * dx + dy * dy) as f32;
-                    if d2 > params.bridge_radius * params.bridge_radius || d2 == 0.0 {
-                        continue;
-                    }
-                    let q = y as usize * w + x as usize;
-                    if label[q] == u32::MAX || label[q] == id as u32 {
-                        continue;
-                    }
-                    let d = d2.sqrt();
-                    if (dx as f32 * ahead[0] + dy as f32 * ahead[1]) / d < BRIDGE_CONE_COS {
-                        continue;
-                    }
-                    let cost = link_cost(
-                        pe,
-                        ridges.normal[end],
-                        [x as f32, y as f32],
-                        ridges.normal[q],
-                    );
-                    if cost < params.bridge_cost && best.is_none_or(|(c, _)| cost < c) {
-                        best = Some((cost, q));
+    let label = &label;
+    let bridges: Vec<(usize, usize, usize)> = components
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(id, members)| {
+            members.iter().filter_map(move |&end| {
+                let ahead = end_direction(end, id as u32, label, w, h)?;
+                let (ex, ey) = ((end % w) as isize, (end / w) as isize);
+                let pe = [ex as f32, ey as f32];
+                let mut best: Option<(f32, usize)> = None;
+                for dy in -r..=r {
+                    for dx in -r..=r {
+                        let (x, y) = (ex + dx, ey + dy);
+                        if x < 0 || y < 0 || x >= w as isize || y >= h as isize {
+                            continue;
+                        }
+                        let d2 = (dx * dx + dy * dy) as f32;
+                        if d2 > params.bridge_radius * params.bridge_radius || d2 == 0.0 {
+                            continue;
+                        }
+                        let q = y as usize * w + x as usize;
+                        if label[q] == u32::MAX || label[q] == id as u32 {
+                            continue;
+                        }
+                        let d = d2.sqrt();
+                        if (dx as f32 * ahead[0] + dy as f32 * ahead[1]) / d < BRIDGE_CONE_COS {
+                            continue;
+                        }
+                        let cost = link_cost(
+                            pe,
+                            ridges.normal[end],
+                            [x as f32, y as f32],
+                            ridges.normal[q],
+                        );
+                        if cost < params.bridge_cost && best.is_none_or(|(c, _)| cost < c) {
+                            best = Some((cost, q));
+                        }
                     }
                 }
-            }
-            if let Some((_, q)) = best {
-                sets.union(id, label[q] as usize);
-                bridge_pixels.push((id, line_pixels(end, q, w)));
-            }
-        }
+                best.map(|(_, q)| (id, end, q))
+            })
+        })
+        .collect();
+    let mut sets = UnionFind::new(components.len());
+    let mut bridge_pixels: Vec<(usize, Vec<usize>)> = Vec::with_capacity(bridges.len());
+    for (id, end, q) in bridges {
+        sets.union(id, label[q] as usize);
+        bridge_pixels.push((id, line_pixels(end, q, w)));
     }
 
     let mut groups: Vec<Vec<usize>> = vec![Vec::new(); components.len()];

@@ -232,7 +232,10 @@ pub fn smallest_eigen(a: f32, b: f32, c: f32) -> (f32, [f32; 2]) {
     // (b, λ − a) and (λ − c, b) both solve the system; take the longer.
     let v1 = [b, lambda - a];
     let v2 = [lambda - c, b];
-    let (n1, n2) = (v1[0].hypot(v1[1]), v2[0].hypot(v2[1]));
+    let (n1, n2) = (
+        (v1[0] * v1[0] + v1[1] * v1[1]).sqrt(),
+        (v2[0] * v2[0] + v2[1] * v2[1]).sqrt(),
+    );
     let v = if n1 >= n2 {
         [v1[0] / n1, v1[1] / n1]
     } else {

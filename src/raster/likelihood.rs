@@ -19,8 +19,36 @@ pub fn cubic_bspline(t: f32) -> f32 {
 /// φ_i: the kernel over the ellipse K'_i, 1 at its centre, falling along a
 /// uniform cubic B-spline to 0 on its boundary. `r` is the elliptical radius
 /// (1 on the boundary); the spline's support [0, 2) is mapped onto [0, 1).
+/// Written branch-free, B(t) = ((2 − t)₊³ − 4 (1 − t)₊³) / 6, so that the
+/// splat loop vectorises.
+#[inline(always)]
 pub fn phi(r: f32) -> f32 {
-    1.5 * cubic_bspline(2.0 * r)
+    let t = 2.0 * r;
+    let a = (2.0 - t).max(0.0);
+    let b = (1.0 - t).max(0.0);
+    0.25 * (a * a * a - 4.0 * b * b * b)
+}
+
+/// ⌈x⌉ without a libm call (baseline x86-64 has no rounding instruction).
+#[inline(always)]
+fn ceil_i32(x: f32) -> i32 {
+    let i = x as i32;
+    if (i as f32) < x {
+        i + 1
+    } else {
+        i
+    }
+}
+
+/// ⌊x⌋ without a libm call.
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    let i = x as i32;
+    if (i as f32) > x {
+        i - 1
+    } else {
+        i
+    }
 }
 
 /// A window of an accumulation buffer: `width` columns (the image's) and the
@@ -50,8 +78,8 @@ pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32,
     let cx = px as f32 + fit.centre[0];
     let cy = py as f32 + fit.centre[1];
     let ey = (h * h * ty * ty + s * s * ny * ny).sqrt();
-    let y0 = ((cy - ey).ceil() as i32).max(acc.y0).max(0);
-    let y1 = ((cy + ey).floor() as i32)
+    let y0 = ceil_i32(cy - ey).max(acc.y0).max(0);
+    let y1 = floor_i32(cy + ey)
         .min(acc.y0 + acc.rows - 1)
         .min(acc.image_height - 1);
     let (inv_h2, inv_s2) = (1.0 / (h * h), 1.0 / (s * s));
@@ -70,24 +98,24 @@ pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32,
             continue;
         }
         let root = disc.sqrt();
-        let x0 = ((cx + (-b - root) / a).ceil() as i32).max(0);
-        let x1 = ((cx + (-b + root) / a).floor() as i32).min(last_x);
+        let x0 = ceil_i32(cx + (-b - root) / a).max(0);
+        let x1 = floor_i32(cx + (-b + root) / a).min(last_x);
         if x0 > x1 {
             continue;
         }
         let row = (y - acc.y0) as usize * acc.width;
         let out = &mut acc.values[row + x0 as usize..=row + x1 as usize];
         let (uy, vy) = (dy * ty, dy * ny);
-        let mut dx = x0 as f32 - cx;
-        for value in out.iter_mut() {
-            let u = dx * tx + uy;
-            let v = dx * nx + vy;
+        let dx = x0 as f32 - cx;
+        // Every pixel of the span lies inside the ellipse, where φ ≥ 0; one
+        // that rounding puts just outside gets φ = 0.
+        for (k, value) in out.iter_mut().enumerate() {
+            let dxk = dx + k as f32;
+            let u = dxk * tx + uy;
+            let v = dxk * nx + vy;
             let r2 = u * u * inv_h2 + v * v * inv_s2;
-            if r2 < 1.0 {
-                let li = phi(r2.sqrt()) * (1.0 - v * v * inv_h2); // eq. (3)
-                *value += weight * li;
-            }
-            dx += 1.0;
+            let li = phi(r2.sqrt()) * (1.0 - v * v * inv_h2); // eq. (3)
+            *value += weight * li;
         }
     }
 }
@@ -102,6 +130,11 @@ mod tests {
         assert!(phi(0.5) < phi(0.25));
         assert_eq!(phi(1.0), 0.0);
         assert_eq!(phi(1.5), 0.0);
+        // Branch-free φ agrees with the piecewise basis.
+        for k in 0..100 {
+            let r = k as f32 / 80.0;
+            assert!((phi(r) - 1.5 * cubic_bspline(2.0 * r)).abs() < 1e-6, "{r}");
+        }
         // The B-spline basis is a partition of unity.
         let sum: f32 = (-3..=3).map(|k| cubic_bspline(0.3 + k as f32)).sum();
         assert!((sum - 1.0).abs() < 1e-6);

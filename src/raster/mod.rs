@@ -23,6 +23,7 @@ use extract::{PixelPath, Scratch};
 use fields::{FieldParams, Fields};
 use gradient::Gradient;
 use image::DynamicImage;
+use rayon::prelude::*;
 use ridge::Ridges;
 use std::path::Path;
 use strokes::StrokeParams;
@@ -115,15 +116,31 @@ pub fn run_from_gradient(luminance: Vec<f32>, gradient: Gradient, opts: &ImageOp
     let fields = fields::compute_fields(&gradient, &opts.fields);
     let ridges = ridge::find_ridges(&fields.likelihood, width, height, opts.ridge_low);
     let clusters = cluster::cluster_ridges(&ridges, &fields.likelihood, &opts.cluster_params());
-    let mut scratch = Scratch::new(width * height);
     let branches = opts.branches.then_some(extract::Branches {
         likelihood: &fields.likelihood,
         seed: opts.ridge_high,
         min_pixels: opts.strokes.min_length.ceil() as usize,
     });
+    // Clusters are independent: extract them in parallel, a few chunks a
+    // thread, each with its own image-sized scratch buffers. Each cluster's
+    // strokes depend only on the cluster, so the order and the bytes are the
+    // same for any number of threads.
+    let chunk = clusters
+        .len()
+        .div_ceil(2 * rayon::current_num_threads())
+        .max(1);
     let paths = clusters
-        .iter()
-        .flat_map(|c| extract::extract_strokes(c, &ridges, branches, &mut scratch))
+        .par_chunks(chunk)
+        .map(|group| {
+            let mut scratch = Scratch::new(width * height);
+            group
+                .iter()
+                .flat_map(|c| extract::extract_strokes(c, &ridges, branches, &mut scratch))
+                .collect::<Vec<_>>()
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .flatten()
         .collect();
     Stages {
         luminance,
