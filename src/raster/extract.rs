@@ -2,6 +2,7 @@
 //! cheapest path between them under eq. (5).
 
 use super::cluster::{neighbours, Cluster};
+use super::corners::split_at_corners;
 use super::cost::link_cost;
 use super::ridge::Ridges;
 use std::cmp::Reverse;
@@ -31,7 +32,7 @@ pub fn extract_strokes(
     branches: Option<Branches>,
     scratch: &mut Scratch,
 ) -> Vec<PixelPath> {
-    let mut out = Vec::new();
+    let mut paths = Vec::new();
     let mut work = vec![cluster.clone()];
     while let Some(part) = work.pop() {
         if part.len() < 2 {
@@ -58,10 +59,25 @@ pub fn extract_strokes(
             }
             scratch.clear(&part);
         }
-        out.push(path);
+        paths.push(path);
     }
-    out
+    let w = ridges.width;
+    paths
+        .iter()
+        .flat_map(|path| {
+            let points: Vec<[f32; 2]> = path
+                .pixels
+                .iter()
+                .map(|&i| [(i % w) as f32, (i / w) as f32])
+                .collect();
+            split_at_corners(path, &points, CORNER_TURN_DEG)
+        })
+        .collect()
 }
+
+/// Paths are cut where they turn by more than this many degrees over
+/// ±4 pixels (see [`super::corners`]).
+pub const CORNER_TURN_DEG: f32 = 75.0;
 
 /// Which leftovers of a cluster become strokes of their own.
 #[derive(Clone, Copy)]

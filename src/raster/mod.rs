@@ -6,6 +6,7 @@
 //! [`extract`] → [`strokes`] → a [`Drawing`].
 
 pub mod cluster;
+pub mod corners;
 pub mod cost;
 pub mod debug;
 pub mod extract;
