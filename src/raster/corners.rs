@@ -19,7 +19,11 @@ const WINDOW: usize = 4;
 /// before and after it (a local maximum of the turn). A closed path with a
 /// corner becomes open pieces starting and ending at corners. Pieces share
 /// their corner point.
-pub fn split_at_corners(path: &PixelPath, points: &[[f32; 2]], max_turn_deg: f32) -> Vec<PixelPath> {
+pub fn split_at_corners(
+    path: &PixelPath,
+    points: &[[f32; 2]],
+    max_turn_deg: f32,
+) -> Vec<PixelPath> {
     let n = points.len();
     if max_turn_deg >= 180.0 || n < 2 * WINDOW + 2 {
         return vec![path.clone()];
@@ -37,7 +41,9 @@ pub fn split_at_corners(path: &PixelPath, points: &[[f32; 2]], max_turn_deg: f32
     // cos of the turn at each point (1 = straight); ends of open paths are 1.
     let turn: Vec<f32> = (0..n as isize)
         .map(|i| {
-            let (Some(a), Some(b), Some(c)) = (at(i - WINDOW as isize), at(i), at(i + WINDOW as isize)) else {
+            let (Some(a), Some(b), Some(c)) =
+                (at(i - WINDOW as isize), at(i), at(i + WINDOW as isize))
+            else {
                 return 1.0;
             };
             let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
@@ -69,9 +75,16 @@ pub fn split_at_corners(path: &PixelPath, points: &[[f32; 2]], max_turn_deg: f32
         let pixels = if to >= from {
             path.pixels[from..=to].to_vec()
         } else {
-            path.pixels[from..].iter().chain(&path.pixels[..=to]).copied().collect()
+            path.pixels[from..]
+                .iter()
+                .chain(&path.pixels[..=to])
+                .copied()
+                .collect()
         };
-        PixelPath { pixels, closed: false }
+        PixelPath {
+            pixels,
+            closed: false,
+        }
     };
     let mut out = Vec::with_capacity(corners.len() + 1);
     if path.closed {
@@ -118,7 +131,10 @@ mod tests {
                 [30.0 * a.cos(), 30.0 * a.sin()]
             })
             .collect();
-        assert_eq!(split_at_corners(&path_of(&circle, true), &circle, 60.0).len(), 1);
+        assert_eq!(
+            split_at_corners(&path_of(&circle, true), &circle, 60.0).len(),
+            1
+        );
         let mut square = Vec::new();
         for k in 0..20 {
             square.push([k as f32, 0.0]);
@@ -135,6 +151,9 @@ mod tests {
         let pieces = split_at_corners(&path_of(&square, true), &square, 60.0);
         assert_eq!(pieces.len(), 4);
         assert!(pieces.iter().all(|p| !p.closed));
-        assert_eq!(split_at_corners(&path_of(&square, true), &square, 180.0).len(), 1);
+        assert_eq!(
+            split_at_corners(&path_of(&square, true), &square, 180.0).len(),
+            1
+        );
     }
 }
