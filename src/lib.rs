@@ -22,6 +22,7 @@
 pub mod curve;
 pub mod drawing;
 pub mod error;
+pub mod guide;
 pub mod mesh;
 pub mod raster;
 pub mod render;

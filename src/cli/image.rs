@@ -22,6 +22,22 @@ pub struct ImageArgs {
     /// Format of batch outputs written into a directory.
     #[arg(long, default_value = "svg", value_parser = ["svg", "png"])]
     pub format: String,
+    /// Guide the lines with the curves drawn in this SVG's `guidance` layer
+    /// (its viewBox must be the image's pixel grid; §6).
+    #[arg(long, value_name = "GUIDE.svg")]
+    pub guide: Option<PathBuf>,
+    /// The pipeline's options.
+    #[command(flatten)]
+    pub pipeline: PipelineArgs,
+    /// Write the fields (gradient, errors, likelihood, blurriness, feature
+    /// scale, ridges, clusters) as PNGs into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub debug_dir: Option<PathBuf>,
+}
+
+/// The image pipeline's options, shared by `fewlines image` and `fewlines guide`.
+#[derive(Args, Debug, Clone)]
+pub struct PipelineArgs {
     /// h_d: radius in pixels of the small kernel (§4.3).
     #[arg(long, default_value_t = 3.0, value_name = "PX")]
     pub small_kernel: f32,
@@ -56,10 +72,10 @@ pub struct ImageArgs {
     /// Largest image accepted, in pixels.
     #[arg(long, default_value_t = 100_000_000, value_name = "N")]
     pub max_pixels: u64,
-    /// Write the fields (gradient, errors, likelihood, blurriness, feature
-    /// scale, ridges, clusters) as PNGs into this directory.
-    #[arg(long, value_name = "DIR")]
-    pub debug_dir: Option<PathBuf>,
+    /// Radius in pixels of the guidance weights around each guidance curve
+    /// (§6, eqs. (12)–(13); default h_b).
+    #[arg(long, value_name = "PX")]
+    pub guide_radius: Option<f32>,
 }
 
 /// Parses "A,B" into two numbers.
@@ -77,7 +93,7 @@ fn pair(text: &str) -> Result<(f32, f32), String> {
     Ok((parse(a)?, parse(b)?))
 }
 
-impl ImageArgs {
+impl PipelineArgs {
     /// The library options these arguments ask for, checked.
     pub fn options(&self) -> Result<ImageOptions> {
         let mut o = ImageOptions::default();
@@ -120,7 +136,9 @@ impl ImageArgs {
 
 /// Runs `fewlines image`.
 pub fn run(args: &ImageArgs) -> Result<()> {
-    let opts = args.options()?;
+    let opts = args.pipeline.options()?;
+    let radius = args.pipeline.guide_radius(&opts)?;
+    let guide = args.guide.as_deref().map(|g| (g, radius));
     let batch = args.inputs.len() > 1 || is_dir_target(&args.output);
     if !batch {
         Format::from_path(&args.output)?;
@@ -130,6 +148,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
             &args.output,
             &opts,
             args.debug_dir.as_deref(),
+            guide,
         );
     }
     std::fs::create_dir_all(&args.output).map_err(|e| {
@@ -172,7 +191,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
                 .debug_dir
                 .as_ref()
                 .map(|d| d.join(input.file_stem().unwrap_or_default()));
-            let result = draw_one(input, out, &opts, debug.as_deref());
+            let result = draw_one(input, out, &opts, debug.as_deref(), guide);
             if let Some(bar) = &bar {
                 bar.inc(1);
                 bar.set_message(input.display().to_string());
@@ -204,8 +223,17 @@ pub fn run(args: &ImageArgs) -> Result<()> {
     }
 }
 
-fn draw_one(input: &Path, output: &Path, opts: &ImageOptions, debug: Option<&Path>) -> Result<()> {
-    let (drawing, stages) = draw_image_file(input, opts)?;
+fn draw_one(
+    input: &Path,
+    output: &Path,
+    opts: &ImageOptions,
+    debug: Option<&Path>,
+    guide: Option<(&Path, f32)>,
+) -> Result<()> {
+    let (drawing, stages) = match guide {
+        Some((g, radius)) => super::guide::draw_with_guide(input, g, opts, radius)?,
+        None => draw_image_file(input, opts)?,
+    };
     if let Some(dir) = debug {
         write_debug_images(&stages, dir)?;
     }

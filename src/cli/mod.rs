@@ -1,6 +1,7 @@
 //! The command line: argument parsing and the commands. The only part of
 //! fewlines that prints.
 
+pub mod guide;
 pub mod image;
 pub mod mesh;
 
@@ -23,6 +24,8 @@ pub enum Command {
     Image(image::ImageArgs),
     /// Draw a triangle mesh (OBJ): suggestive feature lines (mesh paper).
     Mesh(mesh::MeshArgs),
+    /// Re-run an edited drawing with the curves drawn in its guidance layer (image paper §6).
+    Guide(guide::GuideArgs),
 }
 
 /// Parses the arguments, runs the command and returns the exit code:
@@ -38,6 +41,7 @@ pub fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Image(args) => image::run(args),
         Command::Mesh(args) => mesh::run(args),
+        Command::Guide(args) => guide::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

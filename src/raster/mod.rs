@@ -13,6 +13,7 @@ pub mod extract;
 pub mod fields;
 pub mod fit;
 pub mod gradient;
+pub mod guidance;
 pub mod likelihood;
 pub mod load;
 pub mod ridge;
@@ -113,8 +114,18 @@ pub fn run_stages(luminance: Vec<f32>, width: usize, height: usize, opts: &Image
 
 /// Runs the pipeline from a (possibly guided) gradient.
 pub fn run_from_gradient(luminance: Vec<f32>, gradient: Gradient, opts: &ImageOptions) -> Stages {
-    let (width, height) = (gradient.width, gradient.height);
     let fields = fields::compute_fields(&gradient, &opts.fields);
+    run_from_fields(luminance, gradient, fields, opts)
+}
+
+/// Runs the pipeline from computed fields (ridges onwards).
+pub fn run_from_fields(
+    luminance: Vec<f32>,
+    gradient: Gradient,
+    fields: Fields,
+    opts: &ImageOptions,
+) -> Stages {
+    let (width, height) = (gradient.width, gradient.height);
     let ridges = ridge::find_ridges(&fields.likelihood, width, height, opts.ridge_low);
     let clusters = cluster::cluster_ridges(&ridges, &fields.likelihood, &opts.cluster_params());
     let branches = opts.branches.then_some(extract::Branches {
@@ -151,6 +162,25 @@ pub fn run_from_gradient(luminance: Vec<f32>, gradient: Gradient, opts: &ImageOp
         clusters,
         paths,
     }
+}
+
+/// Runs the pipeline with user guidance (§6): the gradient is bent around
+/// `curves` (polylines in pixel coordinates) by eqs. (12)–(13), with kernel
+/// radius `radius` in pixels, before the fields are computed.
+pub fn run_guided(
+    luminance: Vec<f32>,
+    width: usize,
+    height: usize,
+    curves: &[Vec<kurbo::Point>],
+    radius: f32,
+    opts: &ImageOptions,
+) -> Stages {
+    let mut gradient = gradient::sobel(&luminance, width, height);
+    let guide = guidance::field(curves, width, height, radius);
+    guidance::apply(&mut gradient, &guide);
+    let mut fields = fields::compute_fields(&gradient, &opts.fields);
+    guidance::renormalise(&mut fields, &guide);
+    run_from_fields(luminance, gradient, fields, opts)
 }
 
 /// The strokes of a finished pipeline run, as a drawing with no source and

@@ -1,0 +1,250 @@
+//! Reading an edited SVG safely: the XML (roxmltree, no entity expansion,
+//! nothing outside the file loaded), the provenance and the embedded source
+//! that fewlines wrote, and the viewBox.
+
+use crate::{Error, Result};
+use base64::Engine;
+use std::path::Path;
+
+/// The Inkscape namespace, for layer labels and group modes.
+pub const INKSCAPE_NS: &str = "http://www.inkscape.org/namespaces/inkscape";
+/// The XLink namespace of `xlink:href`.
+pub const XLINK_NS: &str = "http://www.w3.org/1999/xlink";
+/// The SVG namespace.
+pub const SVG_NS: &str = "http://www.w3.org/2000/svg";
+/// The id of the `<metadata>` element holding the provenance JSON.
+pub const PROVENANCE_ID: &str = "fewlines-provenance";
+/// The id of the embedded source `<image>`.
+pub const SOURCE_IMAGE_ID: &str = "source-image";
+/// Largest SVG file read, in bytes (1 GiB).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+/// Largest number of XML nodes parsed.
+pub const MAX_NODES: u32 = 20_000_000;
+
+/// Reads `path` as UTF-8 text, refusing files over [`MAX_FILE_BYTES`].
+pub fn read_text(path: &Path) -> Result<String> {
+    let bad = |cause: String| Error::bad_input(path, cause);
+    let meta = std::fs::metadata(path).map_err(|e| bad(io_cause(&e)))?;
+    if meta.is_dir() {
+        return Err(bad("is a directory".into()));
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(bad(format!(
+            "file is {} bytes, over the limit of {MAX_FILE_BYTES}",
+            meta.len()
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| bad(io_cause(&e)))?;
+    String::from_utf8(bytes).map_err(|_| bad("not UTF-8 text (is it an SVG?)".into()))
+}
+
+fn io_cause(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        _ => e.to_string(),
+    }
+}
+
+/// Parses `text` as XML with an `<svg>` root. A DOCTYPE is allowed, but an
+/// entity declaration (`<!ENTITY`) is refused, so no entity is ever expanded;
+/// external entities are never fetched (roxmltree has no resolver here and
+/// does no I/O).
+pub fn parse<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>> {
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        nodes_limit: MAX_NODES,
+        entity_resolver: None,
+    };
+    let doc = roxmltree::Document::parse_with_options(text, opts)
+        .map_err(|e| Error::bad_input(path, format!("malformed SVG: {e}")))?;
+    let root = doc.root_element();
+    if text[..root.range().start].contains("<!ENTITY") {
+        return Err(Error::bad_input(
+            path,
+            "the DOCTYPE declares XML entities, which fewlines does not expand; remove them",
+        ));
+    }
+    if root.tag_name().name() != "svg" || root.tag_name().namespace() != Some(SVG_NS) {
+        return Err(Error::bad_input(path, "not an SVG (the root is not <svg>)"));
+    }
+    Ok(doc)
+}
+
+/// The element with `id`, anywhere in the document.
+pub fn by_id<'a, 'i>(
+    doc: &'a roxmltree::Document<'i>,
+    id: &str,
+) -> Option<roxmltree::Node<'a, 'i>> {
+    doc.descendants()
+        .find(|n| n.is_element() && n.attribute("id") == Some(id))
+}
+
+/// The provenance JSON fewlines wrote into `<metadata id="fewlines-provenance">`,
+/// `Ok(None)` when there is none, and an error when it is there but broken.
+pub fn provenance(path: &Path, doc: &roxmltree::Document) -> Result<Option<serde_json::Value>> {
+    let Some(meta) = by_id(doc, PROVENANCE_ID) else {
+        return Ok(None);
+    };
+    let text: String = meta
+        .descendants()
+        .filter(|n| n.is_text())
+        .filter_map(|n| n.text())
+        .collect();
+    let value: serde_json::Value = serde_json::from_str(text.trim()).map_err(|e| {
+        Error::bad_input(
+            path,
+            format!("the provenance metadata is not valid JSON: {e}"),
+        )
+    })?;
+    if !value.is_object() {
+        return Err(Error::bad_input(
+            path,
+            "the provenance metadata is not a JSON object",
+        ));
+    }
+    Ok(Some(value))
+}
+
+/// The bytes of the source image embedded as a `data:` URL in
+/// `<image id="source-image">`, or `None` when there is none. Nothing
+/// outside the file is read: any other kind of link counts as none.
+pub fn embedded_source(path: &Path, doc: &roxmltree::Document) -> Result<Option<Vec<u8>>> {
+    let Some(img) = by_id(doc, SOURCE_IMAGE_ID) else {
+        return Ok(None);
+    };
+    let href = img
+        .attribute((XLINK_NS, "href"))
+        .or_else(|| img.attribute("href"))
+        .unwrap_or("");
+    let Some(rest) = href.trim_start().strip_prefix("data:") else {
+        return Ok(None);
+    };
+    let Some((header, data)) = rest.split_once(',') else {
+        return Err(Error::bad_input(
+            path,
+            "the embedded source is not a valid data: URL",
+        ));
+    };
+    if !header.ends_with(";base64") {
+        return Err(Error::bad_input(
+            path,
+            "the embedded source is not base64-encoded",
+        ));
+    }
+    let clean: Vec<u8> = data.bytes().filter(|b| !b.is_ascii_whitespace()).collect();
+    base64::engine::general_purpose::STANDARD
+        .decode(clean)
+        .map(Some)
+        .map_err(|e| {
+            Error::bad_input(
+                path,
+                format!("the embedded source is not valid base64: {e}"),
+            )
+        })
+}
+
+/// The root's viewBox (x, y, width, height), or (0, 0, width, height) from
+/// plain `width`/`height` when there is no viewBox; `None` if neither reads.
+pub fn view_box(doc: &roxmltree::Document) -> Option<[f64; 4]> {
+    let root = doc.root_element();
+    if let Some(vb) = root.attribute("viewBox") {
+        let v: Vec<f64> = vb
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|s| !s.is_empty())
+            .map(|s| s.parse::<f64>().unwrap_or(f64::NAN))
+            .collect();
+        return (v.len() == 4 && v.iter().all(|x| x.is_finite()) && v[2] > 0.0 && v[3] > 0.0)
+            .then(|| [v[0], v[1], v[2], v[3]]);
+    }
+    let len = |name: &str| {
+        root.attribute(name)
+            .map(|s| s.trim().trim_end_matches("px"))
+            .and_then(|s| s.parse::<f64>().ok())
+            .filter(|v| v.is_finite() && *v > 0.0)
+    };
+    Some([0.0, 0.0, len("width")?, len("height")?])
+}
+
+/// Checks that the document's viewBox is the pixel grid of a
+/// `width`×`height` image, (0, 0, width, height).
+pub fn check_grid(path: &Path, doc: &roxmltree::Document, width: u32, height: u32) -> Result<()> {
+    let Some(vb) = view_box(doc) else {
+        return Err(Error::bad_input(
+            path,
+            "the SVG has no usable viewBox or width/height",
+        ));
+    };
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs().max(1.0);
+    if same(vb[0], 0.0)
+        && same(vb[1], 0.0)
+        && same(vb[2], width.into())
+        && same(vb[3], height.into())
+    {
+        Ok(())
+    } else {
+        Err(Error::bad_input(
+            path,
+            format!(
+                "viewBox \"{} {} {} {}\" does not match the source image's pixel grid \"0 0 {width} {height}\"",
+                vb[0], vb[1], vb[2], vb[3]
+            ),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEAD: &str = "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" viewBox=\"0 0 8 6\" width=\"8\" height=\"6\">";
+
+    #[test]
+    fn entity_declarations_are_refused_and_malformed_xml_is_bad_input() {
+        let p = Path::new("e.svg");
+        let text = format!(
+            "<?xml version=\"1.0\"?>\n<!DOCTYPE svg [<!ENTITY x SYSTEM \"file:///etc/hostname\">]>\n{HEAD}<text>&x;</text></svg>"
+        );
+        let err = parse(p, &text).unwrap_err();
+        assert!(
+            err.is_bad_input() && err.to_string().starts_with("e.svg: "),
+            "{err}"
+        );
+        let internal = format!("<!DOCTYPE svg [<!ENTITY y \"yy\">]>{HEAD}</svg>");
+        assert!(parse(p, &internal)
+            .unwrap_err()
+            .to_string()
+            .contains("entities"));
+        let plain = format!("<!DOCTYPE svg PUBLIC \"-//W3C//DTD SVG 1.1//EN\" \"http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd\">{HEAD}</svg>");
+        assert!(parse(p, &plain).is_ok());
+        assert!(parse(p, "<svg")
+            .unwrap_err()
+            .to_string()
+            .contains("malformed"));
+        assert!(parse(p, "<html/>")
+            .unwrap_err()
+            .to_string()
+            .contains("not an SVG"));
+    }
+
+    #[test]
+    fn provenance_source_and_grid_are_read() {
+        let p = Path::new("a.svg");
+        let text = format!(
+            "{HEAD}<metadata id=\"fewlines-provenance\">{{&quot;seed&quot;:0,\"parameters\":{{}}}}</metadata>\
+             <image id=\"source-image\" xlink:href=\"data:image/png;base64,aGVs\nbG8=\"/></svg>"
+        );
+        let doc = parse(p, &text).unwrap();
+        let prov = provenance(p, &doc).unwrap().unwrap();
+        assert_eq!(prov["seed"], 0);
+        assert_eq!(embedded_source(p, &doc).unwrap().unwrap(), b"hello");
+        assert!(check_grid(p, &doc, 8, 6).is_ok());
+        let err = check_grid(p, &doc, 16, 12).unwrap_err().to_string();
+        assert!(err.contains("0 0 16 12"), "{err}");
+        let outside =
+            format!("{HEAD}<image id=\"source-image\" xlink:href=\"file:///etc/hostname\"/></svg>");
+        let doc = parse(p, &outside).unwrap();
+        assert!(embedded_source(p, &doc).unwrap().is_none());
+        assert!(provenance(p, &doc).unwrap().is_none());
+    }
+}
