@@ -3,7 +3,7 @@
 //! feature scale (eq. (10)), each normalised to [0, 1] by its actual minimum
 //! and maximum (§8).
 
-use super::fit::{fit_two, Disk, FitScratch};
+use super::fit::{fit_two, FitScratch, Kernels};
 use super::gradient::Gradient;
 use super::likelihood::{splat, Accumulator};
 use rayon::prelude::*;
@@ -91,8 +91,7 @@ pub fn feature_scale(e_small: f32, e_large: f32) -> f32 {
 pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
     let (w, h) = (grad.width, grad.height);
     let (hd, hb) = (params.small_kernel, params.large_kernel);
-    let small = Disk::new(hd);
-    let large = Disk::new(hb);
+    let kernels = Kernels::new(hd, hb, w);
     // A splat reaches at most |c_i| + h ≤ 2h rows from its pixel.
     let margin = (2.0 * hb).ceil() as i32 + 1;
     let bands: Vec<usize> = (0..h.div_ceil(BAND_ROWS)).collect();
@@ -131,7 +130,7 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
                     if g == 0.0 {
                         continue;
                     }
-                    let (fd, fb) = fit_two(grad, x, y, &small, &large, &mut fit_scratch);
+                    let (fd, fb) = fit_two(grad, x, y, &kernels, &mut fit_scratch);
                     let ed = fd.map_or(NO_LINE_ERROR, |f| f.error);
                     let eb = fb.map_or(NO_LINE_ERROR, |f| f.error);
                     let local = (y - by0) * w + x;

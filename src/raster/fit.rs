@@ -12,26 +12,90 @@ pub const GAMMA: f32 = std::f32::consts::SQRT_2;
 /// pixel grid can sample; the clamp keeps every K'_i at least one pixel wide.
 pub const MIN_SHORT_RADIUS: f32 = 1.0;
 
-/// The pixel offsets of a disk of radius h, as one span of x per row.
+/// The neighbour offsets of the two kernels of the two-level processing
+/// (§4.3), nearest first, so that the small disk's offsets are a prefix of
+/// the large disk's and one pass over the large disk fits both.
 #[derive(Clone, Debug)]
-pub struct Disk {
-    /// Radius h in pixels.
-    pub radius: f32,
-    /// (dy, dx_min, dx_max) per row, every (dx, dy) with dx² + dy² ≤ h².
-    pub rows: Vec<(i32, i32, i32)>,
+pub struct Kernels {
+    /// h_d, the small kernel radius.
+    pub small_radius: f32,
+    /// h_b, the large kernel radius.
+    pub large_radius: f32,
+    /// How many offsets (the first ones) lie in the small disk.
+    small_count: usize,
+    /// Offsets (dx, dy) with dx² + dy² ≤ h_b², by distance, then dy, then dx.
+    dx: Vec<f32>,
+    dy: Vec<f32>,
+    /// The moment terms [1, dx, dy, dx·dx, dx·dy, dy·dy] of each offset.
+    terms: Vec<[f32; 6]>,
+    /// Integer offsets and the row-major index offset dy·width + dx.
+    ix: Vec<i32>,
+    iy: Vec<i32>,
+    index: Vec<isize>,
+    /// floor(h_b): pixels at least this far from every border need no
+    /// bounds checks.
+    reach: i32,
+    width: usize,
 }
 
-impl Disk {
-    /// The disk of radius `h`.
-    pub fn new(h: f32) -> Disk {
-        let r = h.floor() as i32;
-        let rows = (-r..=r)
-            .map(|dy| {
-                let half = ((h * h - (dy * dy) as f32).max(0.0)).sqrt().floor() as i32;
-                (dy, -half, half)
-            })
+impl Kernels {
+    /// The kernels of radii `small` ≤ `large` for images `width` pixels wide.
+    pub fn new(small: f32, large: f32, width: usize) -> Kernels {
+        let small = small.min(large);
+        let r = large.floor() as i32;
+        let mut offsets: Vec<(i32, i32, i32)> = (-r..=r)
+            .flat_map(|dy| (-r..=r).map(move |dx| (dx * dx + dy * dy, dy, dx)))
+            .filter(|&(d2, _, _)| d2 as f32 <= large * large)
             .collect();
-        Disk { radius: h, rows }
+        offsets.sort_unstable();
+        let small_count = offsets
+            .iter()
+            .filter(|o| o.0 as f32 <= small * small)
+            .count();
+        let f = |v: i32| v as f32;
+        Kernels {
+            small_radius: small,
+            large_radius: large,
+            small_count,
+            dx: offsets.iter().map(|o| f(o.2)).collect(),
+            dy: offsets.iter().map(|o| f(o.1)).collect(),
+            terms: offsets
+                .iter()
+                .map(|o| {
+                    [
+                        1.0,
+                        f(o.2),
+                        f(o.1),
+                        f(o.2 * o.2),
+                        f(o.2 * o.1),
+                        f(o.1 * o.1),
+                    ]
+                })
+                .collect(),
+            ix: offsets.iter().map(|o| o.2).collect(),
+            iy: offsets.iter().map(|o| o.1).collect(),
+            index: offsets
+                .iter()
+                .map(|o| o.1 as isize * width as isize + o.2 as isize)
+                .collect(),
+            reach: r,
+            width,
+        }
+    }
+
+    /// Number of offsets in the large disk.
+    pub fn len(&self) -> usize {
+        self.dx.len()
+    }
+
+    /// Whether the kernels hold no offsets (never: the centre is one).
+    pub fn is_empty(&self) -> bool {
+        self.dx.is_empty()
+    }
+
+    /// Number of offsets in the small disk.
+    pub fn small_len(&self) -> usize {
+        self.small_count
     }
 }
 
@@ -53,139 +117,100 @@ pub struct LineFit {
 /// Reusable per-thread storage for the weights of one pixel's kernel.
 #[derive(Default)]
 pub struct FitScratch {
-    /// Weights of the large disk's pixels, row after row.
+    /// Weight of each offset of the large disk, in [`Kernels`] order.
     weights: Vec<f32>,
-    /// Per row: (start in `weights`, dx of its first pixel, dy, small-disk
-    /// span as offsets within the row, empty when lo > hi).
-    rows: Vec<(usize, f32, f32, usize, usize)>,
 }
 
-/// Σw, Σw·x and Σw·x² over a row of weights whose first x is `x0`, in four
-/// independent lanes so that the compiler can vectorise it.
+/// Adds the weighted moment terms Σw, Σw·dx, Σw·dy, Σw·dx², Σw·dx·dy, Σw·dy²
+/// of `weights` (with their `terms`) to `m`.
 #[inline(always)]
-fn row_sums(w: &[f32], x0: f32) -> [f32; 3] {
-    let mut acc = [[0f32; 4]; 3];
-    let chunks = w.chunks_exact(4);
-    let rest = chunks.remainder();
-    let mut base = x0;
-    for ch in chunks {
-        for l in 0..4 {
-            let fx = base + l as f32;
-            acc[0][l] += ch[l];
-            acc[1][l] += ch[l] * fx;
-            acc[2][l] += ch[l] * fx * fx;
+fn add_moments(m: &mut [f32; 6], weights: &[f32], terms: &[[f32; 6]]) {
+    for (&w, t) in weights.iter().zip(terms) {
+        for (mk, tk) in m.iter_mut().zip(t) {
+            *mk += w * tk;
         }
-        base += 4.0;
     }
-    for (l, &wl) in rest.iter().enumerate() {
-        let fx = base + l as f32;
-        acc[0][l] += wl;
-        acc[1][l] += wl * fx;
-        acc[2][l] += wl * fx * fx;
-    }
-    acc.map(|a| (a[0] + a[1]) + (a[2] + a[3]))
 }
 
-/// Σ w·|n·(x, y) − offset| over a row of weights whose first x is `x0`.
-#[inline(always)]
-fn row_abs_distance(w: &[f32], x0: f32, y: f32, n: [f32; 2], offset: f32) -> f32 {
-    let mut acc = [0f32; 4];
-    let ry = n[1] * y - offset;
-    let chunks = w.chunks_exact(4);
-    let rest = chunks.remainder();
-    let mut base = x0;
-    for ch in chunks {
-        for l in 0..4 {
-            acc[l] += ch[l] * (n[0] * (base + l as f32) + ry).abs();
-        }
-        base += 4.0;
-    }
-    for (l, &wl) in rest.iter().enumerate() {
-        acc[l] += wl * (n[0] * (base + l as f32) + ry).abs();
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3])
-}
-
-/// Fits the line of pixel (x, y) in the disks of radius h_d and h_b at once
-/// (`small` must not be larger than `large`), weighting each neighbour p_j
-/// by eq. (2): w_i(p_j) = ĝ_j · max(g_i·g_j / (|g_i||g_j|), 0). Each result
-/// is `None` where every weight is zero (no gradient at p_i, or none alike
-/// around it).
+/// Fits the line of pixel (x, y) in the disks of radius h_d and h_b at once,
+/// weighting each neighbour p_j by eq. (2):
+/// w_i(p_j) = ĝ_j · max(g_i·g_j / (|g_i||g_j|), 0).
+/// Each result is `None` where every weight is zero (no gradient at p_i, or
+/// none alike around it).
 pub fn fit_two(
     grad: &Gradient,
     x: usize,
     y: usize,
-    small: &Disk,
-    large: &Disk,
+    kernels: &Kernels,
     scratch: &mut FitScratch,
 ) -> (Option<LineFit>, Option<LineFit>) {
-    let (w, h) = (grad.width as i32, grad.height as i32);
-    let ui = grad.dir[y * grad.width + x];
+    debug_assert_eq!(kernels.width, grad.width);
+    let i0 = y * grad.width + x;
+    let ui = grad.dir[i0];
     if ui == [0.0, 0.0] {
         return (None, None);
     }
+    let n = kernels.len();
+    scratch.weights.resize(n, 0.0);
+    let weights = &mut scratch.weights[..n];
     let (xi, yi) = (x as i32, y as i32);
-    let small_r = small.radius.floor() as i32;
-    let (mut ms, mut ml) = ([0f32; 6], [0f32; 6]);
-    scratch.weights.clear();
-    scratch.rows.clear();
-    for &(dy, dx0, dx1) in &large.rows {
-        let yy = yi + dy;
-        if yy < 0 || yy >= h {
-            continue;
+    let r = kernels.reach;
+    let interior = xi >= r && yi >= r && xi + r < grad.width as i32 && yi + r < grad.height as i32;
+    let weight = |j: usize| {
+        let uj = grad.dir[j];
+        grad.mag[j] * (ui[0] * uj[0] + ui[1] * uj[1]).max(0.0) // eq. (2)
+    };
+    if interior {
+        for (w, &off) in weights.iter_mut().zip(&kernels.index) {
+            *w = weight((i0 as isize + off) as usize);
         }
-        let lo = (xi + dx0).max(0);
-        let hi = (xi + dx1).min(w - 1);
-        if lo > hi {
-            continue;
+    } else {
+        let (wd, ht) = (grad.width as i32, grad.height as i32);
+        for (k, w) in weights.iter_mut().enumerate() {
+            let (xx, yy) = (xi + kernels.ix[k], yi + kernels.iy[k]);
+            *w = if xx >= 0 && yy >= 0 && xx < wd && yy < ht {
+                weight(yy as usize * grad.width + xx as usize)
+            } else {
+                0.0
+            };
         }
-        let base = yy as usize * grad.width;
-        let dirs = &grad.dir[base + lo as usize..=base + hi as usize];
-        let mags = &grad.mag[base + lo as usize..=base + hi as usize];
-        let start = scratch.weights.len();
-        scratch.weights.extend(
-            dirs.iter()
-                .zip(mags)
-                .map(|(uj, &gj)| gj * (ui[0] * uj[0] + ui[1] * uj[1]).max(0.0)), // eq. (2)
-        );
-        let row = &scratch.weights[start..];
-        let (fx0, fy) = ((lo - xi) as f32, dy as f32);
-        let add = |m: &mut [f32; 6], [s0, s1, s2]: [f32; 3]| {
-            m[0] += s0;
-            m[1] += s1;
-            m[2] += fy * s0;
-            m[3] += s2;
-            m[4] += fy * s1;
-            m[5] += fy * fy * s0;
-        };
-        add(&mut ml, row_sums(row, fx0));
-        // The small disk's span in this row, as offsets within the row.
-        let (mut s_lo, mut s_hi) = (1, 0);
-        if dy.abs() <= small_r {
-            let (_, sdx0, sdx1) = small.rows[(dy + small_r) as usize];
-            let a = ((xi + sdx0).max(lo) - lo) as usize;
-            let b = (xi + sdx1).min(hi) - lo;
-            if b >= a as i32 {
-                (s_lo, s_hi) = (a, b as usize);
-                add(&mut ms, row_sums(&row[s_lo..=s_hi], fx0 + s_lo as f32));
-            }
-        }
-        scratch.rows.push((start, fx0, fy, s_lo, s_hi));
     }
-    let fs = finish(&ms, small.radius, scratch, true);
-    let fl = finish(&ml, large.radius, scratch, false);
-    (fs, fl)
+    let mut m = [0f32; 6];
+    let ns = kernels.small_count;
+    add_moments(&mut m, &weights[..ns], &kernels.terms[..ns]);
+    let small = finish(&m, kernels.small_radius, &weights[..ns], kernels);
+    add_moments(&mut m, &weights[ns..], &kernels.terms[ns..]);
+    let large = finish(&m, kernels.large_radius, weights, kernels);
+    (small, large)
 }
 
-/// Fits the line of pixel (x, y) over one `disk` (see [`fit_two`]).
-pub fn fit_line(grad: &Gradient, x: usize, y: usize, disk: &Disk) -> Option<LineFit> {
-    fit_two(grad, x, y, disk, disk, &mut FitScratch::default()).1
+/// Fits the line of pixel (x, y) over the disk of radius `h` alone.
+pub fn fit_line(grad: &Gradient, x: usize, y: usize, h: f32) -> Option<LineFit> {
+    let kernels = Kernels::new(h, h, grad.width);
+    fit_two(grad, x, y, &kernels, &mut FitScratch::default()).1
+}
+
+/// Σ w·|n·(dx, dy) − offset|, in four independent lanes so that it vectorises.
+#[inline(always)]
+fn abs_distance_sum(w: &[f32], dx: &[f32], dy: &[f32], n: [f32; 2], offset: f32) -> f32 {
+    let mut acc = [0f32; 4];
+    let (cw, cx, cy) = (w.chunks_exact(4), dx.chunks_exact(4), dy.chunks_exact(4));
+    let (rw, rx, ry) = (cw.remainder(), cx.remainder(), cy.remainder());
+    for ((w4, x4), y4) in cw.zip(cx).zip(cy) {
+        for l in 0..4 {
+            acc[l] += w4[l] * (n[0] * x4[l] + n[1] * y4[l] - offset).abs();
+        }
+    }
+    for ((w1, x1), y1) in rw.iter().zip(rx).zip(ry) {
+        acc[0] += w1 * (n[0] * x1 + n[1] * y1 - offset).abs();
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
 /// The line through the weighted mean along the smallest principal axis,
-/// its error (eq. (1)) and the short radius of K'_i, from the moments and
-/// the weights kept in `scratch` (the small disk's spans if `small`).
-fn finish(m: &[f32; 6], radius: f32, scratch: &FitScratch, small: bool) -> Option<LineFit> {
+/// its error (eq. (1)) and the short radius of K'_i, from the moments `m`
+/// and the weights of the first offsets of `kernels`.
+fn finish(m: &[f32; 6], radius: f32, weights: &[f32], kernels: &Kernels) -> Option<LineFit> {
     let [s0, sx, sy, sxx, sxy, syy] = *m;
     if s0 <= f32::EPSILON {
         return None;
@@ -200,21 +225,13 @@ fn finish(m: &[f32; 6], radius: f32, scratch: &FitScratch, small: bool) -> Optio
     // squares line passes through the weighted mean.
     let error = (lambda_min / (radius * radius)).clamp(0.0, 1.0);
     let offset = n[0] * mx + n[1] * my;
-    let mut dist = 0.0f32;
-    for (k, &(start, fx0, fy, s_lo, s_hi)) in scratch.rows.iter().enumerate() {
-        let end = scratch
-            .rows
-            .get(k + 1)
-            .map_or(scratch.weights.len(), |r| r.0);
-        let row = &scratch.weights[start..end];
-        if small {
-            if s_lo <= s_hi {
-                dist += row_abs_distance(&row[s_lo..=s_hi], fx0 + s_lo as f32, fy, n, offset);
-            }
-        } else {
-            dist += row_abs_distance(row, fx0, fy, n, offset);
-        }
-    }
+    let dist = abs_distance_sum(
+        weights,
+        &kernels.dx[..weights.len()],
+        &kernels.dy[..weights.len()],
+        n,
+        offset,
+    );
     Some(LineFit {
         error,
         normal: n,
@@ -254,14 +271,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn disk_contains_exactly_the_points_within_h() {
-        let d = Disk::new(3.0);
-        let count: i32 = d.rows.iter().map(|r| r.2 - r.1 + 1).sum();
-        let brute = (-3..=3)
-            .flat_map(|y| (-3..=3).map(move |x| (x, y)))
-            .filter(|(x, y)| x * x + y * y <= 9)
-            .count();
-        assert_eq!(count as usize, brute);
+    fn kernels_hold_exactly_the_points_within_each_radius() {
+        let k = Kernels::new(3.0, 7.0, 40);
+        let brute = |h: i32| {
+            (-h..=h)
+                .flat_map(|y| (-h..=h).map(move |x| (x, y)))
+                .filter(|(x, y)| x * x + y * y <= h * h)
+                .count()
+        };
+        assert_eq!(k.small_len(), brute(3));
+        assert_eq!(k.len(), brute(7));
+        assert_eq!(k.index[0], 0, "the centre comes first");
     }
 
     #[test]
@@ -283,7 +303,7 @@ mod tests {
             .map(|i| if i % w >= 10 { 1.0 } else { 0.0 })
             .collect();
         let g = sobel(&lum, w, h);
-        let fit = fit_line(&g, 10, 10, &Disk::new(7.0)).unwrap();
+        let fit = fit_line(&g, 10, 10, 7.0).unwrap();
         assert!(fit.normal[0].abs() > 0.999, "{fit:?}");
         // The step lies between columns 9 and 10; the disk's columns there
         // hold 13 and 15 pixels, so the weighted mean sits just right of it.
@@ -301,9 +321,10 @@ mod tests {
         let corner: Vec<f32> = (0..w * h)
             .map(|i| if i % w >= 10 && i / w >= 10 { 1.0 } else { 0.0 })
             .collect();
-        let d = Disk::new(5.0);
-        let e_straight = fit_line(&sobel(&straight, w, h), 10, 10, &d).unwrap().error;
-        let e_corner = fit_line(&sobel(&corner, w, h), 10, 10, &d).unwrap().error;
+        let e_straight = fit_line(&sobel(&straight, w, h), 10, 10, 5.0)
+            .unwrap()
+            .error;
+        let e_corner = fit_line(&sobel(&corner, w, h), 10, 10, 5.0).unwrap().error;
         assert!(e_corner > 2.0 * e_straight, "{e_corner} vs {e_straight}");
     }
 
@@ -314,11 +335,11 @@ mod tests {
             .map(|i| (((i % w) as f32 * 0.7).sin() * ((i / w) as f32 * 0.4).cos()) * 0.5 + 0.5)
             .collect();
         let g = sobel(&lum, w, h);
-        let (small, large) = (Disk::new(3.0), Disk::new(7.0));
+        let kernels = Kernels::new(3.0, 7.0, w);
         let mut scratch = FitScratch::default();
         for (x, y) in [(12, 12), (1, 2), (24, 20)] {
-            let (a, b) = fit_two(&g, x, y, &small, &large, &mut scratch);
-            let (a1, b1) = (fit_line(&g, x, y, &small), fit_line(&g, x, y, &large));
+            let (a, b) = fit_two(&g, x, y, &kernels, &mut scratch);
+            let (a1, b1) = (fit_line(&g, x, y, 3.0), fit_line(&g, x, y, 7.0));
             for (joint, alone) in [(a, a1), (b, b1)] {
                 let (j, s) = (joint.unwrap(), alone.unwrap());
                 assert!((j.error - s.error).abs() < 1e-5);
@@ -331,6 +352,6 @@ mod tests {
     #[test]
     fn no_gradient_gives_no_fit() {
         let g = sobel(&[0.3; 25], 5, 5);
-        assert!(fit_line(&g, 2, 2, &Disk::new(3.0)).is_none());
+        assert!(fit_line(&g, 2, 2, 3.0).is_none());
     }
 }

@@ -88,6 +88,7 @@ pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32,
     let a = tx * tx * inv_h2 + nx * nx * inv_s2;
     let b_per_dy = tx * ty * inv_h2 + nx * ny * inv_s2;
     let c_per_dy2 = ty * ty * inv_h2 + ny * ny * inv_s2;
+    let inv_a = 1.0 / a;
     let last_x = acc.width as i32 - 1;
     for y in y0..=y1 {
         let dy = y as f32 - cy;
@@ -98,8 +99,8 @@ pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32,
             continue;
         }
         let root = disc.sqrt();
-        let x0 = ceil_i32(cx + (-b - root) / a).max(0);
-        let x1 = floor_i32(cx + (-b + root) / a).min(last_x);
+        let x0 = ceil_i32(cx + (-b - root) * inv_a).max(0);
+        let x1 = floor_i32(cx + (-b + root) * inv_a).min(last_x);
         if x0 > x1 {
             continue;
         }
