@@ -12,6 +12,30 @@ pub const GAMMA: f32 = std::f32::consts::SQRT_2;
 /// pixel grid can sample; the clamp keeps every K'_i at least one pixel wide.
 pub const MIN_SHORT_RADIUS: f32 = 1.0;
 
+/// The pixel offsets of a disk of radius h, as one span of x per row (used
+/// where row-wise access is what counts, as in the guidance fits).
+#[derive(Clone, Debug)]
+pub struct Disk {
+    /// Radius h in pixels.
+    pub radius: f32,
+    /// (dy, dx_min, dx_max) per row, every (dx, dy) with dx² + dy² ≤ h².
+    pub rows: Vec<(i32, i32, i32)>,
+}
+
+impl Disk {
+    /// The disk of radius `h`.
+    pub fn new(h: f32) -> Disk {
+        let r = h.floor() as i32;
+        let rows = (-r..=r)
+            .map(|dy| {
+                let half = ((h * h - (dy * dy) as f32).max(0.0)).sqrt().floor() as i32;
+                (dy, -half, half)
+            })
+            .collect();
+        Disk { radius: h, rows }
+    }
+}
+
 /// The neighbour offsets of the two kernels of the two-level processing
 /// (§4.3), nearest first, so that the small disk's offsets are a prefix of
 /// the large disk's and one pass over the large disk fits both.
@@ -269,6 +293,12 @@ pub fn smallest_eigen(a: f32, b: f32, c: f32) -> (f32, [f32; 2]) {
 mod tests {
     use super::super::gradient::sobel;
     use super::*;
+
+    #[test]
+    fn disk_rows_hold_as_many_points_as_the_kernel() {
+        let count: i32 = Disk::new(7.0).rows.iter().map(|r| r.2 - r.1 + 1).sum();
+        assert_eq!(count as usize, Kernels::new(7.0, 7.0, 20).len());
+    }
 
     #[test]
     fn kernels_hold_exactly_the_points_within_each_radius() {
