@@ -51,6 +51,15 @@ fn io_cause(e: &std::io::Error) -> String {
 /// external entities are never fetched (roxmltree has no resolver here and
 /// does no I/O).
 pub fn parse<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>> {
+    let refuse = || {
+        Error::bad_input(
+            path,
+            "the DOCTYPE declares XML entities, which fewlines does not expand; remove them",
+        )
+    };
+    if declares_entities(text) {
+        return Err(refuse());
+    }
     let opts = roxmltree::ParsingOptions {
         allow_dtd: true,
         nodes_limit: MAX_NODES,
@@ -60,15 +69,28 @@ pub fn parse<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>> 
         .map_err(|e| Error::bad_input(path, format!("malformed SVG: {e}")))?;
     let root = doc.root_element();
     if text[..root.range().start].contains("<!ENTITY") {
-        return Err(Error::bad_input(
-            path,
-            "the DOCTYPE declares XML entities, which fewlines does not expand; remove them",
-        ));
+        return Err(refuse());
     }
     if root.tag_name().name() != "svg" || root.tag_name().namespace() != Some(SVG_NS) {
         return Err(Error::bad_input(path, "not an SVG (the root is not <svg>)"));
     }
     Ok(doc)
+}
+
+/// True when a DOCTYPE's internal subset declares an entity. Checked
+/// before parsing, so that a reference to an external entity is refused as
+/// such rather than reported as an unknown entity.
+fn declares_entities(text: &str) -> bool {
+    let Some(at) = text.find("<!DOCTYPE") else {
+        return false;
+    };
+    let rest = &text[at..];
+    let end = match (rest.find('['), rest.find('>')) {
+        (Some(open), Some(close)) if open < close => rest.find("]>").map_or(rest.len(), |e| e + 2),
+        (_, Some(close)) => close,
+        _ => rest.len(),
+    };
+    rest[..end].contains("<!ENTITY")
 }
 
 /// The element with `id`, anywhere in the document.
