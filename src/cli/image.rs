@@ -5,7 +5,7 @@ use super::UsageError;
 use anyhow::Result;
 use clap::Args;
 use fewlines::raster::{debug::write_debug_images, draw_image_file, ImageOptions};
-use fewlines::render::{write_drawing, Format};
+use fewlines::render::{write_drawing_with, Format, OutputOptions};
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -20,8 +20,11 @@ pub struct ImageArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Format of batch outputs written into a directory.
-    #[arg(long, default_value = "svg", value_parser = ["svg", "png"])]
+    #[arg(long, default_value = "svg", value_parser = ["svg", "pdf", "png"])]
     pub format: String,
+    /// Style, physical size and resolution of the output.
+    #[command(flatten)]
+    pub out: super::output::OutputArgs,
     /// Guide the lines with the curves drawn in this SVG's `guidance` layer
     /// (its viewBox must be the image's pixel grid; §6).
     #[arg(long, value_name = "GUIDE.svg")]
@@ -139,6 +142,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
     let opts = args.pipeline.options()?;
     let radius = args.pipeline.guide_radius(&opts)?;
     let guide = args.guide.as_deref().map(|g| (g, radius));
+    let writing = args.out.options()?;
     let batch = args.inputs.len() > 1 || is_dir_target(&args.output);
     if !batch {
         Format::from_path(&args.output)?;
@@ -148,6 +152,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
             &args.output,
             &opts,
             args.debug_dir.as_deref(),
+            (&args.out, &writing),
             guide,
         );
     }
@@ -191,7 +196,14 @@ pub fn run(args: &ImageArgs) -> Result<()> {
                 .debug_dir
                 .as_ref()
                 .map(|d| d.join(input.file_stem().unwrap_or_default()));
-            let result = draw_one(input, out, &opts, debug.as_deref(), guide);
+            let result = draw_one(
+                input,
+                out,
+                &opts,
+                debug.as_deref(),
+                (&args.out, &writing),
+                guide,
+            );
             if let Some(bar) = &bar {
                 bar.inc(1);
                 bar.set_message(input.display().to_string());
@@ -228,6 +240,7 @@ fn draw_one(
     output: &Path,
     opts: &ImageOptions,
     debug: Option<&Path>,
+    (out_args, out): (&super::output::OutputArgs, &OutputOptions),
     guide: Option<(&Path, f32)>,
 ) -> Result<()> {
     let (drawing, stages) = match guide {
@@ -237,7 +250,8 @@ fn draw_one(
     if let Some(dir) = debug {
         write_debug_images(&stages, dir)?;
     }
-    write_drawing(&drawing, output)?;
+    let report = write_drawing_with(&drawing, output, out)?;
+    out_args.report(output, &report, out.placement(&drawing)?.mm_per_px);
     Ok(())
 }
 

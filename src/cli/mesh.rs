@@ -75,6 +75,9 @@ pub struct MeshArgs {
     /// Print n_c and l_c per feature type (Fig. 11) to stderr.
     #[arg(long)]
     pub stats: bool,
+    /// Style, physical size and resolution of the output.
+    #[command(flatten)]
+    pub out: super::output::OutputArgs,
 }
 
 /// `--curvature` values.
@@ -183,6 +186,7 @@ impl MeshArgs {
 /// Runs `fewlines mesh`: draws the mesh, reports warnings (and `--stats`) on
 /// stderr, and writes the drawing atomically.
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
+    let out = args.out.options()?;
     let result = draw_mesh(&args.input, &args.options())?;
     for w in &result.warnings {
         eprintln!("warning: {}: {w}", args.input.display());
@@ -209,7 +213,9 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
             );
         }
     }
-    fewlines::render::write_drawing(&result.drawing, &args.output)?;
+    let report = fewlines::render::write_drawing_with(&result.drawing, &args.output, &out)?;
+    let mm_per_px = out.placement(&result.drawing)?.mm_per_px;
+    args.out.report(&args.output, &report, mm_per_px);
     Ok(())
 }
 

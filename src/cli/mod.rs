@@ -4,6 +4,7 @@
 pub mod guide;
 pub mod image;
 pub mod mesh;
+pub mod output;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,6 +25,8 @@ pub enum Command {
     Image(image::ImageArgs),
     /// Draw a triangle mesh (OBJ): suggestive feature lines (mesh paper).
     Mesh(mesh::MeshArgs),
+    /// List the built-in styles with a one-line description each.
+    Styles,
     /// Re-run an edited drawing with the curves drawn in its guidance layer (image paper §6).
     Guide(guide::GuideArgs),
 }
@@ -41,6 +44,7 @@ pub fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Image(args) => image::run(args),
         Command::Mesh(args) => mesh::run(args),
+        Command::Styles => output::list_styles(),
         Command::Guide(args) => guide::run(args),
     };
     match result {

@@ -1,9 +1,19 @@
-//! Writers of a [`Drawing`]: layered SVG, and a PNG rendering of that SVG.
-//! The format follows the output file's extension.
+//! Writers of a [`Drawing`]: layered SVG, layered PDF and a textured PNG,
+//! all in a [`Style`] and at a physical size. The format follows the output
+//! file's extension.
 
+pub mod page;
+pub mod pdf;
+pub mod plot;
 pub mod png;
+pub mod raster;
 pub mod svg;
+pub mod tessellate;
 
+pub use page::{PhysicalSize, Placement};
+pub use plot::PlotStats;
+
+use crate::style::Style;
 use crate::{Drawing, Error, Result};
 use std::io::Write;
 use std::path::Path;
@@ -13,8 +23,10 @@ use std::path::Path;
 pub enum Format {
     /// Layered, editable SVG.
     Svg,
-    /// A plain raster rendering of the SVG.
+    /// A textured raster rendering.
     Png,
+    /// A one-page PDF with layers.
+    Pdf,
 }
 
 impl Format {
@@ -27,23 +39,114 @@ impl Format {
         match ext.as_deref() {
             Some("svg") => Ok(Format::Svg),
             Some("png") => Ok(Format::Png),
+            Some("pdf") => Ok(Format::Pdf),
             _ => Err(Error::BadParameter(format!(
-                "{}: unsupported output format (use .svg or .png)",
+                "{}: unsupported output format (use .svg, .pdf or .png)",
                 path.display()
             ))),
         }
     }
 }
 
-/// Writes `drawing` to `path` in the format its extension names. The bytes go
-/// to a temporary file beside the target, which is then renamed, so a failure
-/// never leaves a partial output.
+/// How to write a drawing: its style, physical size and raster resolution.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OutputOptions {
+    /// The look of the strokes.
+    pub style: Style,
+    /// Physical size (`--page`, `--width`).
+    pub size: PhysicalSize,
+    /// Margin in mm around a drawing fitted on a page.
+    pub margin: f64,
+    /// PDF colours as CMYK (black as K only).
+    pub cmyk: bool,
+    /// Centre lines for a pen plotter, whatever the style.
+    pub plotter: bool,
+    /// PNG pixels per canvas pixel (`--scale`); `None` means 1, or `--dpi`.
+    pub scale: Option<f64>,
+    /// PNG resolution in dots per inch of the physical size (`--dpi`).
+    pub dpi: Option<f64>,
+}
+
+impl OutputOptions {
+    /// The default style at the default size with the given `margin` of 10 mm.
+    pub fn new(style: Style) -> OutputOptions {
+        OutputOptions {
+            style,
+            margin: 10.0,
+            ..OutputOptions::default()
+        }
+    }
+
+    /// Where the canvas lies on the page.
+    pub fn placement(&self, drawing: &Drawing) -> Result<Placement> {
+        Placement::new(drawing.width, drawing.height, self.size, self.margin)
+    }
+
+    /// True when centre lines for a pen plotter are asked for.
+    pub fn plotting(&self) -> bool {
+        self.plotter || self.style.plotter()
+    }
+
+    /// PNG pixels per canvas pixel.
+    pub fn raster_scale(&self, placement: &Placement) -> f64 {
+        match (self.scale, self.dpi) {
+            (Some(s), _) => s,
+            (None, Some(dpi)) => dpi / page::MM_PER_INCH * placement.mm_per_px,
+            (None, None) => 1.0,
+        }
+    }
+}
+
+/// What writing produced besides the file.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WriteReport {
+    /// Pen travel, in plotter mode.
+    pub plot: Option<PlotStats>,
+}
+
+/// Writes `drawing` to `path` in the default style (see [`write_drawing_with`]).
 pub fn write_drawing(drawing: &Drawing, path: &Path) -> Result<()> {
-    let bytes = match Format::from_path(path)? {
-        Format::Svg => svg::to_string(drawing).into_bytes(),
-        Format::Png => png::render(drawing, 1.0)?,
+    write_drawing_with(drawing, path, &OutputOptions::new(Style::default())).map(|_| ())
+}
+
+/// Writes `drawing` to `path` in the format its extension names, with
+/// `options`. The bytes go to a temporary file beside the target, which is
+/// then renamed, so a failure never leaves a partial output.
+pub fn write_drawing_with(
+    drawing: &Drawing,
+    path: &Path,
+    options: &OutputOptions,
+) -> Result<WriteReport> {
+    let (bytes, report) = encode(drawing, Format::from_path(path)?, options)?;
+    write_atomic(path, &bytes)?;
+    Ok(report)
+}
+
+/// The bytes of `drawing` in `format`, and the report.
+pub fn encode(
+    drawing: &Drawing,
+    format: Format,
+    options: &OutputOptions,
+) -> Result<(Vec<u8>, WriteReport)> {
+    let placement = options.placement(drawing)?;
+    let marks = crate::style::resolve(drawing, &options.style, placement.px_per_mm());
+    let plan = options
+        .plotting()
+        .then(|| plot::plan(drawing, &marks, plot::JOIN_TOLERANCE));
+    let report = WriteReport {
+        plot: plan.as_ref().map(plot::Plan::stats),
     };
-    write_atomic(path, &bytes)
+    let bytes = match format {
+        Format::Svg => {
+            svg::write(drawing, &options.style, &marks, plan.as_ref(), &placement).into_bytes()
+        }
+        Format::Pdf => pdf::write(drawing, &marks, plan.as_ref(), &placement, options)?,
+        Format::Png => {
+            let scale = options.raster_scale(&placement);
+            png::render_marks(drawing, &options.style, &marks, plan.as_ref(), scale)?
+        }
+    };
+    Ok((bytes, report))
 }
 
 /// Writes `bytes` to a temporary file beside `path`, then renames it.

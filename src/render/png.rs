@@ -1,17 +1,117 @@
-//! PNG output: the SVG rendered with resvg on a white page.
+//! PNG output: marks tessellated with lyon and rasterised with the style's
+//! stroke texture over its paper grain ([`super::raster`]); and, for
+//! comparisons, any SVG rendered with resvg.
 
+use super::plot::Plan;
+use super::raster::{rasterise as paint, Layer, Paper};
+use super::tessellate::{tessellate, Mesh};
+use crate::style::{Mark, Style};
 use crate::{Drawing, Error, Result};
-use image::{ImageFormat, RgbaImage};
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+use image::{ImageEncoder, RgbaImage};
+use rayon::prelude::*;
 use resvg::tiny_skia;
 use std::io::Cursor;
 
-/// Renders `drawing` at `scale` pixels per canvas unit and encodes it as PNG.
+/// Largest PNG side in pixels.
+pub const MAX_SIDE: f64 = 32768.0;
+
+/// Renders `drawing` in the default style at `scale` output pixels per
+/// canvas pixel and encodes it as PNG.
 pub fn render(drawing: &Drawing, scale: f32) -> Result<Vec<u8>> {
-    let pixmap = rasterise(&super::svg::to_string(drawing), scale)?;
+    let style = Style::default();
+    let marks = crate::style::resolve(drawing, &style, 96.0 / 25.4);
+    render_marks(drawing, &style, &marks, None, f64::from(scale))
+}
+
+fn linear(c: [u8; 3]) -> [f32; 3] {
+    c.map(|v| f32::from(v) / 255.0)
+}
+
+/// Renders resolved `marks` (or the pen paths of `plan`) at `scale` and
+/// encodes the RGB image as PNG.
+pub fn render_marks(
+    drawing: &Drawing,
+    style: &Style,
+    marks: &[Vec<Mark>],
+    plan: Option<&Plan>,
+    scale: f64,
+) -> Result<Vec<u8>> {
+    let (w, h) = (
+        (f64::from(drawing.width) * scale).round(),
+        (f64::from(drawing.height) * scale).round(),
+    );
+    if !(scale > 0.0 && w >= 1.0 && h >= 1.0 && w <= MAX_SIDE && h <= MAX_SIDE) {
+        return Err(Error::BadParameter(format!(
+            "a PNG of {w}×{h} px is out of range (scale {scale}; at most {MAX_SIDE} px a side)"
+        )));
+    }
+    let (w, h) = (w as usize, h as usize);
+    // Visible marks only, in drawing order; in plotter mode the pen paths.
+    let drawn: Vec<Mark> = match plan {
+        Some(plan) => {
+            let template = marks.iter().flatten().next();
+            plan.pens
+                .iter()
+                .flat_map(|pen| pen.paths.iter().map(move |p| (pen, p)))
+                .filter_map(|(pen, p)| template.map(|t| Plan::preview_mark(pen, p, t)))
+                .collect()
+        }
+        None => marks
+            .iter()
+            .flatten()
+            .filter(|m| drawing.strokes[m.stroke].visible)
+            .cloned()
+            .collect(),
+    };
+    let meshes: Vec<Mesh> = drawn.par_iter().map(|m| tessellate(m, scale)).collect();
+    let spec = &style.spec.texture;
+    let textured = plan.is_none();
+    let layers: Vec<Layer> = drawn
+        .iter()
+        .zip(&meshes)
+        .map(|(m, mesh)| Layer {
+            mesh,
+            colour: linear(m.colour),
+            opacity: m.opacity as f32,
+            texture: style.stroke_texture.as_deref().filter(|_| textured),
+            strength: spec.stroke_strength as f32,
+            repeat: (spec.stroke_repeat * m.width).max(1.0) as f32,
+            offset: ((m.stroke as u64).wrapping_mul(0x9E37_79B9) % 1000) as f32 / 1000.0
+                + m.pass as f32 * 0.37,
+        })
+        .collect();
+    let paper = Paper {
+        colour: linear(style.paper),
+        grain: style.grain.as_deref().filter(|_| textured),
+        strength: if textured {
+            spec.grain_strength as f32
+        } else {
+            0.0
+        },
+        tile: (spec.grain_scale * scale) as f32,
+    };
+    let rgb = paint(w, h, &paper, &layers);
+    encode_rgb(&rgb, w as u32, h as u32)
+}
+
+/// Encodes RGB bytes as PNG (fast compression, adaptive filters).
+pub fn encode_rgb(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
+        .map_err(|e| Error::BadParameter(format!("cannot encode PNG: {e}")))?;
+    Ok(out)
+}
+
+/// Renders SVG text with resvg on white and encodes it as PNG (for
+/// comparisons with other renderers).
+pub fn render_svg(svg: &str, scale: f32) -> Result<Vec<u8>> {
+    let pixmap = rasterise(svg, scale)?;
     let img = RgbaImage::from_raw(pixmap.width(), pixmap.height(), pixmap.data().to_vec())
         .ok_or_else(|| Error::BadParameter("render buffer has the wrong size".into()))?;
     let mut out = Vec::new();
-    img.write_to(&mut Cursor::new(&mut out), ImageFormat::Png)
+    img.write_to(&mut Cursor::new(&mut out), image::ImageFormat::Png)
         .map_err(|e| Error::BadParameter(format!("cannot encode PNG: {e}")))?;
     Ok(out)
 }

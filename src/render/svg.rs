@@ -2,7 +2,9 @@
 //! `lines`, `hidden`, `centerlines` and `guidance`, provenance JSON in
 //! `<metadata>`, and the viewBox on the input's pixel grid.
 
-use crate::style::{outline, Style};
+use super::page::Placement;
+use super::plot::Plan;
+use crate::style::{hex, outline, resolve, Mark, Style};
 use crate::{Drawing, LineKind, SourceImage, Stroke};
 use base64::Engine;
 use kurbo::{BezPath, PathEl};
@@ -17,19 +19,57 @@ pub fn to_string(drawing: &Drawing) -> String {
     to_string_styled(drawing, &Style::default())
 }
 
-/// Renders `drawing` as SVG text with `style`. The output depends only on
-/// its arguments, so identical inputs give identical bytes.
+/// Renders `drawing` as SVG text with `style`, at the canvas size in px.
+/// The output depends only on its arguments, so identical inputs give
+/// identical bytes.
 pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
+    let placement = Placement::new(drawing.width, drawing.height, Default::default(), 0.0)
+        .unwrap_or(Placement {
+            page_width: 1.0,
+            page_height: 1.0,
+            left: 0.0,
+            top: 0.0,
+            mm_per_px: 1.0,
+            physical: false,
+        });
+    let marks = resolve(drawing, style, placement.px_per_mm());
+    let plan = style
+        .plotter()
+        .then(|| super::plot::plan(drawing, &marks, super::plot::JOIN_TOLERANCE));
+    write(drawing, style, &marks, plan.as_ref(), &placement)
+}
+
+/// The mask strength below which the SVG leaves the paper grain out (it
+/// would only add bytes).
+const SVG_GRAIN_MIN: f64 = 0.1;
+
+/// Renders `drawing` with resolved `marks` (and a pen `plan` in plotter
+/// mode) on `placement`'s page.
+pub fn write(
+    drawing: &Drawing,
+    style: &Style,
+    marks: &[Vec<Mark>],
+    plan: Option<&Plan>,
+    placement: &Placement,
+) -> String {
     let (w, h) = (drawing.width, drawing.height);
     let mut s = String::with_capacity(4096 + drawing.strokes.len() * 400);
     s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n");
+    let (sw, sh) = if placement.physical {
+        (
+            format!("{}mm", num(placement.page_width)),
+            format!("{}mm", num(placement.page_height)),
+        )
+    } else {
+        (w.to_string(), h.to_string())
+    };
     let _ = writeln!(
         s,
         "<svg xmlns=\"http://www.w3.org/2000/svg\" \
          xmlns:xlink=\"http://www.w3.org/1999/xlink\" \
          xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
          xmlns:sodipodi=\"http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd\" \
-         version=\"1.1\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">"
+         version=\"1.1\" width=\"{sw}\" height=\"{sh}\" viewBox=\"0 0 {w} {h}\">"
     );
     let provenance = serde_json::to_string(&drawing.provenance).unwrap_or_default();
     let _ = writeln!(
@@ -37,6 +77,7 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
         "<metadata id=\"fewlines-provenance\">{}</metadata>",
         escape(&provenance)
     );
+    let grain = grain_defs(&mut s, drawing, style);
 
     // source: hidden and locked.
     let _ = write!(
@@ -55,20 +96,38 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
     s.push_str("</g>\n");
 
     let ids = stroke_ids(drawing);
-    let outlines: Vec<BezPath> = drawing
-        .strokes
+    let outlines: Vec<Vec<String>> = marks
         .par_iter()
-        .map(|st| outline(&st.curve, st.width, &st.profile, st.closed, &style.brush))
+        .map(|ms| {
+            ms.iter()
+                .map(|m| {
+                    if plan.is_some() && drawing.strokes[m.stroke].visible {
+                        return String::new();
+                    }
+                    path_data(&mark_outline(m))
+                })
+                .collect()
+        })
         .collect();
 
     for (label, visible) in [("lines", true), ("hidden", false)] {
         if !visible && drawing.strokes.iter().all(|st| st.visible) {
             continue;
         }
+        let mask = if visible && grain {
+            " mask=\"url(#fewlines-grain)\""
+        } else {
+            ""
+        };
         let _ = writeln!(
             s,
-            "<g id=\"layer-{label}\" inkscape:groupmode=\"layer\" inkscape:label=\"{label}\">"
+            "<g id=\"layer-{label}\" inkscape:groupmode=\"layer\" inkscape:label=\"{label}\"{mask}>"
         );
+        if let (true, Some(plan)) = (visible, plan) {
+            pen_layers(&mut s, plan, &ids, placement);
+            s.push_str("</g>\n");
+            continue;
+        }
         for kind in LineKind::ALL {
             let members: Vec<usize> = (0..drawing.strokes.len())
                 .filter(|&k| {
@@ -85,16 +144,23 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
             );
             for k in members {
                 let st = &drawing.strokes[k];
-                let _ = write!(
-                    s,
-                    "<path id=\"{}\" d=\"{}\" fill=\"{}\" fill-opacity=\"{}\"",
-                    ids[k],
-                    path_data(&outlines[k]),
-                    style.colour,
-                    num(st.opacity)
-                );
-                attributes(&mut s, st);
-                s.push_str("/>\n");
+                for (m, d) in marks[k].iter().zip(&outlines[k]) {
+                    let id = if m.pass == 0 {
+                        ids[k].clone()
+                    } else {
+                        format!("{}-p{}", ids[k], m.pass + 1)
+                    };
+                    let _ = write!(
+                        s,
+                        "<path id=\"{id}\" d=\"{d}\" fill=\"{}\" fill-opacity=\"{}\"",
+                        hex(m.colour),
+                        num(m.opacity)
+                    );
+                    if m.pass == 0 {
+                        attributes(&mut s, st);
+                    }
+                    s.push_str("/>\n");
+                }
             }
             s.push_str("</g>\n");
         }
@@ -105,6 +171,7 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
         "<g id=\"layer-centerlines\" inkscape:groupmode=\"layer\" inkscape:label=\"centerlines\" \
          style=\"display:none\">\n",
     );
+    let colour = hex(style.colour);
     for kind in LineKind::ALL {
         let members: Vec<usize> = (0..drawing.strokes.len())
             .filter(|&k| drawing.strokes[k].kind == kind)
@@ -121,11 +188,10 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
             let st = &drawing.strokes[k];
             let _ = writeln!(
                 s,
-                "<path id=\"{}-c\" d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" \
+                "<path id=\"{}-c\" d=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" \
                  stroke-opacity=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
                 ids[k],
                 path_data(&st.curve),
-                style.colour,
                 num(st.width),
                 num(st.opacity)
             );
@@ -138,6 +204,85 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
     );
     s.push_str("</svg>\n");
     s
+}
+
+/// The filled outline of a mark: every piece's outline as subpaths.
+pub fn mark_outline(m: &Mark) -> BezPath {
+    if m.pieces.len() == 1 {
+        return outline(&m.pieces[0], m.width, &m.profile, m.closed, &m.brush);
+    }
+    let mut out = BezPath::new();
+    for piece in &m.pieces {
+        out.extend(
+            outline(piece, m.width, &[], false, &m.brush)
+                .elements()
+                .iter()
+                .copied(),
+        );
+    }
+    out
+}
+
+/// Writes `<defs id="fewlines-defs">` with the paper-grain mask when the
+/// style has a grain strong enough to show; true when it did.
+fn grain_defs(s: &mut String, drawing: &Drawing, style: &Style) -> bool {
+    let strength = style.spec.texture.grain_strength;
+    let Some(grain) = style.grain.as_deref().filter(|_| strength >= SVG_GRAIN_MIN) else {
+        return false;
+    };
+    // The mask's luminance keeps 1 − strength·(1 − grain) of each stroke,
+    // as the PNG renderer does.
+    let texels: Vec<u8> = grain
+        .data
+        .iter()
+        .map(|&g| {
+            let keep = 1.0 - strength * (1.0 - f64::from(g) / 255.0);
+            (keep * 255.0).round() as u8
+        })
+        .collect();
+    let png = crate::style::texture::to_png(&crate::style::Texture {
+        data: texels,
+        ..grain.clone()
+    });
+    let data = base64::engine::general_purpose::STANDARD.encode(png);
+    let tile = num(style.spec.texture.grain_scale);
+    let (w, h) = (drawing.width, drawing.height);
+    let _ = writeln!(
+        s,
+        "<defs id=\"fewlines-defs\">\n<pattern id=\"fewlines-grain-tile\" patternUnits=\"userSpaceOnUse\" \
+         x=\"0\" y=\"0\" width=\"{tile}\" height=\"{tile}\">\n<image width=\"{tile}\" height=\"{tile}\" \
+         preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,{data}\"/>\n</pattern>\n\
+         <mask id=\"fewlines-grain\" maskUnits=\"userSpaceOnUse\" x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\">\n\
+         <rect x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" fill=\"url(#fewlines-grain-tile)\"/>\n</mask>\n</defs>"
+    );
+    true
+}
+
+/// One sub-layer per pen, each holding its joined paths in drawing order.
+fn pen_layers(s: &mut String, plan: &Plan, ids: &[String], placement: &Placement) {
+    for (p, pen) in plan.pens.iter().enumerate() {
+        let n = p + 1;
+        let _ = writeln!(
+            s,
+            "<g id=\"pen-{n}\" inkscape:groupmode=\"layer\" inkscape:label=\"pen {n} {} {}mm\">",
+            hex(pen.colour),
+            num(pen.width * placement.mm_per_px)
+        );
+        for (i, path) in pen.paths.iter().enumerate() {
+            let members: Vec<&str> = path.strokes.iter().map(|&k| ids[k].as_str()).collect();
+            let _ = writeln!(
+                s,
+                "<path id=\"pen{n}-{:04}\" d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" \
+                 stroke-linecap=\"round\" stroke-linejoin=\"round\" data-strokes=\"{}\"/>",
+                i + 1,
+                path_data(&path.curve),
+                hex(pen.colour),
+                num(pen.width),
+                members.join(" ")
+            );
+        }
+        s.push_str("</g>\n");
+    }
 }
 
 /// Stable ids: the kind's name and the stroke's number within its kind and

@@ -1,0 +1,383 @@
+//! The PDF writer: one page at the physical size, vector outlines filled
+//! with opacity through shared graphics states, and the SVG's layers as
+//! optional content groups (`source` and `centerlines` off by default).
+//!
+//! Written with pdf-writer rather than printpdf: printpdf names graphics
+//! states with random ids (so identical input would not give identical
+//! bytes) and has no optional-content API of its own, while pdf-writer lets
+//! every object, name and number be chosen here.
+
+use super::page::{Placement, MM_PER_INCH};
+use super::plot::Plan;
+use super::svg::mark_outline;
+use super::OutputOptions;
+use crate::style::Mark;
+use crate::{Drawing, Error, LineKind, Result, SourceImage};
+use kurbo::{BezPath, PathEl};
+use pdf_writer::types::{LineCapStyle, LineJoinStyle};
+use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, TextStr};
+use rayon::prelude::*;
+use std::collections::BTreeSet;
+
+/// Points per mm.
+const PT_PER_MM: f64 = 72.0 / MM_PER_INCH;
+
+/// How fill colours are written.
+#[derive(Clone, Copy)]
+struct Colours {
+    cmyk: bool,
+}
+
+impl Colours {
+    /// RGB bytes to CMYK with all of the grey in K: pure greys and black
+    /// come out as K only.
+    fn cmyk(c: [u8; 3]) -> [f32; 4] {
+        let [r, g, b] = c.map(|v| f32::from(v) / 255.0);
+        let k = 1.0 - r.max(g).max(b);
+        if k >= 1.0 {
+            return [0.0, 0.0, 0.0, 1.0];
+        }
+        let f = |v: f32| ((1.0 - v - k) / (1.0 - k)).max(0.0);
+        [f(r), f(g), f(b), k]
+    }
+
+    fn fill(self, content: &mut Content, c: [u8; 3]) {
+        if self.cmyk {
+            let [c, m, y, k] = Colours::cmyk(c);
+            content.set_fill_cmyk(c, m, y, k);
+        } else {
+            let [r, g, b] = c.map(|v| f32::from(v) / 255.0);
+            content.set_fill_rgb(r, g, b);
+        }
+    }
+
+    fn stroke(self, content: &mut Content, c: [u8; 3]) {
+        if self.cmyk {
+            let [c, m, y, k] = Colours::cmyk(c);
+            content.set_stroke_cmyk(c, m, y, k);
+        } else {
+            let [r, g, b] = c.map(|v| f32::from(v) / 255.0);
+            content.set_stroke_rgb(r, g, b);
+        }
+    }
+}
+
+/// An opacity as the index (0..=255) of its shared graphics state.
+fn alpha_index(opacity: f64) -> u8 {
+    (opacity.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+fn alpha_name(i: u8) -> String {
+    format!("a{i}")
+}
+
+/// Appends `path` to the content stream.
+fn draw_path(content: &mut Content, path: &BezPath) {
+    for el in path.elements() {
+        match *el {
+            PathEl::MoveTo(p) => {
+                content.move_to(p.x as f32, p.y as f32);
+            }
+            PathEl::LineTo(p) => {
+                content.line_to(p.x as f32, p.y as f32);
+            }
+            PathEl::QuadTo(a, p) => {
+                // Raise to a cubic: PDF has no quadratic operator.
+                let q = kurbo::QuadBez::new(a, a, p).raise();
+                content.cubic_to(
+                    q.p1.x as f32,
+                    q.p1.y as f32,
+                    q.p2.x as f32,
+                    q.p2.y as f32,
+                    p.x as f32,
+                    p.y as f32,
+                );
+            }
+            PathEl::CurveTo(a, b, p) => {
+                content.cubic_to(
+                    a.x as f32, a.y as f32, b.x as f32, b.y as f32, p.x as f32, p.y as f32,
+                );
+            }
+            PathEl::ClosePath => {
+                content.close_path();
+            }
+        }
+    }
+}
+
+/// The layers, in SVG order: (label, default visibility).
+fn layers(drawing: &Drawing) -> Vec<(&'static str, bool)> {
+    let mut out = vec![("source", false), ("lines", true)];
+    if drawing.strokes.iter().any(|s| !s.visible) {
+        out.push(("hidden", true));
+    }
+    out.push(("centerlines", false));
+    out.push(("guidance", true));
+    out
+}
+
+/// The source image as 8-bit RGB, if there is one that decodes.
+fn source_rgb(drawing: &Drawing) -> Option<(u32, u32, Vec<u8>)> {
+    let SourceImage::Encoded { bytes, .. } = &drawing.source else {
+        return None;
+    };
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .ok()?;
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(1 << 30);
+    reader.limits(limits);
+    let img = reader.decode().ok()?.to_rgb8();
+    Some((img.width(), img.height(), img.into_raw()))
+}
+
+/// Writes the PDF bytes of `drawing`'s `marks` (or the pen `plan`) on
+/// `placement`'s page.
+pub fn write(
+    drawing: &Drawing,
+    marks: &[Vec<Mark>],
+    plan: Option<&Plan>,
+    placement: &Placement,
+    options: &OutputOptions,
+) -> Result<Vec<u8>> {
+    let colours = Colours { cmyk: options.cmyk };
+    let (pw, ph) = (
+        (placement.page_width * PT_PER_MM) as f32,
+        (placement.page_height * PT_PER_MM) as f32,
+    );
+    if !(pw.is_finite()
+        && ph.is_finite()
+        && pw >= 1.0
+        && ph >= 1.0
+        && pw <= 14_400.0
+        && ph <= 14_400.0)
+    {
+        return Err(Error::BadParameter(format!(
+            "a PDF page of {:.0}×{:.0} mm is out of range (at most 5080 mm a side)",
+            placement.page_width, placement.page_height
+        )));
+    }
+    let k = (placement.mm_per_px * PT_PER_MM) as f32;
+    let (left, top) = (
+        (placement.left * PT_PER_MM) as f32,
+        (placement.top * PT_PER_MM) as f32,
+    );
+    let layer_list = layers(drawing);
+
+    // Shared graphics states: one per distinct fill opacity.
+    let mut alphas: BTreeSet<u8> = marks
+        .iter()
+        .flatten()
+        .map(|m| alpha_index(m.opacity))
+        .collect();
+    alphas.insert(255);
+    for st in &drawing.strokes {
+        alphas.insert(alpha_index(st.opacity));
+    }
+
+    let outlines: Vec<Vec<BezPath>> = marks
+        .par_iter()
+        .map(|ms| {
+            ms.iter()
+                .map(|m| {
+                    if plan.is_some() && drawing.strokes[m.stroke].visible {
+                        BezPath::new()
+                    } else {
+                        mark_outline(m)
+                    }
+                })
+                .collect()
+        })
+        .collect();
+
+    let mut content = Content::new();
+    content.transform([k, 0.0, 0.0, -k, left, ph - top]);
+    let source = source_rgb(drawing);
+    for (i, (label, _)) in layer_list.iter().enumerate() {
+        content
+            .begin_marked_content_with_properties(Name(b"OC"))
+            .properties_named(Name(format!("oc{i}").as_bytes()));
+        match *label {
+            "source" => {
+                if source.is_some() {
+                    let (w, h) = (drawing.width as f32, drawing.height as f32);
+                    content.save_state();
+                    content.transform([w, 0.0, 0.0, -h, 0.0, h]);
+                    content.x_object(Name(b"src"));
+                    content.restore_state();
+                }
+            }
+            "lines" | "hidden" => {
+                let visible = *label == "lines";
+                match plan {
+                    Some(plan) if visible => pens(&mut content, plan, colours),
+                    _ => fills(&mut content, drawing, marks, &outlines, visible, colours),
+                }
+            }
+            "centerlines" => {
+                content.set_line_cap(LineCapStyle::RoundCap);
+                content.set_line_join(LineJoinStyle::RoundJoin);
+                let colour = options.style.colour;
+                colours.stroke(&mut content, colour);
+                for st in &drawing.strokes {
+                    content.set_parameters(Name(alpha_name(alpha_index(st.opacity)).as_bytes()));
+                    content.set_line_width(st.width as f32);
+                    draw_path(&mut content, &st.curve);
+                    content.stroke();
+                }
+            }
+            _ => {}
+        }
+        content.end_marked_content();
+    }
+    let raw = content.finish();
+    let compressed = miniz_oxide::deflate::compress_to_vec_zlib(&raw, 1);
+
+    let mut pdf = Pdf::new();
+    let catalog_id = Ref::new(1);
+    let pages_id = Ref::new(2);
+    let page_id = Ref::new(3);
+    let content_id = Ref::new(4);
+    let info_id = Ref::new(5);
+    let image_id = Ref::new(6);
+    let first_ocg = 7;
+    let ocg = |i: usize| Ref::new(first_ocg + i as i32);
+    let first_gs = first_ocg + layer_list.len() as i32;
+    let gs_ids: Vec<(u8, Ref)> = alphas
+        .iter()
+        .enumerate()
+        .map(|(i, &a)| (a, Ref::new(first_gs + i as i32)))
+        .collect();
+
+    {
+        let mut catalog = pdf.catalog(catalog_id);
+        catalog.pages(pages_id);
+        let mut props = catalog.insert(Name(b"OCProperties")).dict();
+        props
+            .insert(Name(b"OCGs"))
+            .array()
+            .items((0..layer_list.len()).map(ocg));
+        let mut d = props.insert(Name(b"D")).dict();
+        d.pair(Name(b"Name"), TextStr("Layers"));
+        d.insert(Name(b"Order"))
+            .array()
+            .items((0..layer_list.len()).map(ocg));
+        d.insert(Name(b"OFF")).array().items(
+            layer_list
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| !l.1)
+                .map(|(i, _)| ocg(i)),
+        );
+        d.finish();
+        props.finish();
+    }
+    pdf.pages(pages_id).kids([page_id]).count(1);
+    {
+        let mut page = pdf.page(page_id);
+        page.media_box(Rect::new(0.0, 0.0, pw, ph))
+            .parent(pages_id)
+            .contents(content_id);
+        let mut res = page.resources();
+        {
+            let mut g = res.ext_g_states();
+            for (a, id) in &gs_ids {
+                g.pair(Name(alpha_name(*a).as_bytes()), *id);
+            }
+        }
+        {
+            let mut p = res.insert(Name(b"Properties")).dict();
+            for i in 0..layer_list.len() {
+                p.pair(Name(format!("oc{i}").as_bytes()), ocg(i));
+            }
+        }
+        if source.is_some() {
+            res.x_objects().pair(Name(b"src"), image_id);
+        }
+    }
+    pdf.stream(content_id, &compressed)
+        .filter(Filter::FlateDecode);
+    pdf.document_info(info_id)
+        .producer(TextStr(concat!("fewlines ", env!("CARGO_PKG_VERSION"))))
+        .title(TextStr(&drawing.provenance.source));
+    if let Some((w, h, rgb)) = &source {
+        let data = miniz_oxide::deflate::compress_to_vec_zlib(rgb, 1);
+        let mut img = pdf.image_xobject(image_id, &data);
+        img.filter(Filter::FlateDecode);
+        img.width(*w as i32).height(*h as i32).bits_per_component(8);
+        img.color_space().device_rgb();
+    }
+    for (i, (label, _)) in layer_list.iter().enumerate() {
+        let mut o = pdf.indirect(ocg(i)).dict();
+        o.pair(Name(b"Type"), Name(b"OCG"));
+        o.pair(Name(b"Name"), TextStr(label));
+    }
+    for (a, id) in &gs_ids {
+        let alpha = f32::from(*a) / 255.0;
+        pdf.ext_graphics(*id)
+            .non_stroking_alpha(alpha)
+            .stroking_alpha(alpha);
+    }
+    Ok(pdf.finish())
+}
+
+/// The filled outlines of the visible (or hidden) marks, kind by kind as in the SVG.
+fn fills(
+    content: &mut Content,
+    drawing: &Drawing,
+    marks: &[Vec<Mark>],
+    outlines: &[Vec<BezPath>],
+    visible: bool,
+    colours: Colours,
+) {
+    let mut last: Option<([u8; 3], u8)> = None;
+    for kind in LineKind::ALL {
+        for (k, st) in drawing.strokes.iter().enumerate() {
+            if st.kind != kind || st.visible != visible {
+                continue;
+            }
+            for (m, path) in marks[k].iter().zip(&outlines[k]) {
+                let a = alpha_index(m.opacity);
+                if last.map(|l| l.0) != Some(m.colour) {
+                    colours.fill(content, m.colour);
+                }
+                if last.map(|l| l.1) != Some(a) {
+                    content.set_parameters(Name(alpha_name(a).as_bytes()));
+                }
+                last = Some((m.colour, a));
+                draw_path(content, path);
+                content.fill_nonzero();
+            }
+        }
+    }
+}
+
+/// The pen paths, stroked at each pen's width.
+fn pens(content: &mut Content, plan: &Plan, colours: Colours) {
+    content.set_line_cap(LineCapStyle::RoundCap);
+    content.set_line_join(LineJoinStyle::RoundJoin);
+    content.set_parameters(Name(alpha_name(255).as_bytes()));
+    for pen in &plan.pens {
+        colours.stroke(content, pen.colour);
+        content.set_line_width(pen.width as f32);
+        for path in &pen.paths {
+            draw_path(content, &path.curve);
+            content.stroke();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grey_and_black_are_k_only() {
+        assert_eq!(Colours::cmyk([0, 0, 0]), [0.0, 0.0, 0.0, 1.0]);
+        let [c, m, y, k] = Colours::cmyk([0x1a; 3]);
+        assert_eq!((c, m, y), (0.0, 0.0, 0.0));
+        assert!((k - (1.0 - 26.0 / 255.0)).abs() < 1e-6);
+        let [c, _, _, k] = Colours::cmyk([0, 255, 255]);
+        assert_eq!((c, k), (1.0, 0.0));
+    }
+}
