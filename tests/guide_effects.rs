@@ -5,6 +5,8 @@
 
 use fewlines::guide::{self, Rerun};
 use fewlines::raster::ImageOptions;
+use fewlines::render::OutputOptions;
+use fewlines::style::Style;
 use fewlines::Drawing;
 use kurbo::{ParamCurve, Point, Shape};
 use std::path::Path;
@@ -22,12 +24,18 @@ fn fixture() -> String {
 /// `--keep-details` (the soft band's large feature scale would otherwise
 /// push the sharp edges under f_l, §5.2), and the default guide radius h_b.
 fn rerun(text: &str) -> Rerun {
-    guide::rerun(Path::new("edited-inkscape.svg"), text, None, &|params| {
-        assert_eq!(params.unwrap()["keep-details"], true);
-        let mut opts = ImageOptions::default();
-        opts.strokes.keep_details = true;
-        Ok((opts, opts.fields.large_kernel))
-    })
+    guide::rerun(
+        Path::new("edited-inkscape.svg"),
+        text,
+        None,
+        &|params| {
+            assert_eq!(params.unwrap()["keep-details"], true);
+            let mut opts = ImageOptions::default();
+            opts.strokes.keep_details = true;
+            Ok((opts, opts.fields.large_kernel))
+        },
+        &OutputOptions::new(Style::default()),
+    )
     .unwrap()
 }
 

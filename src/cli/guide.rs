@@ -47,6 +47,9 @@ pub struct GuideArgs {
     /// The pipeline's options; each one given here overrides the stored one.
     #[command(flatten)]
     pub pipeline: PipelineArgs,
+    /// Style and physical size of the new layers.
+    #[command(flatten)]
+    pub out: super::output::OutputArgs,
 }
 
 impl PipelineArgs {
@@ -213,7 +216,14 @@ fn once(args: &GuideArgs, output: &Path, explicit: &HashSet<String>) -> Result<(
             .map_err(|e| Error::BadParameter(super::one_line(&e)))?;
         Ok((opts, radius))
     };
-    let result = guide::rerun(&args.input, &text, args.source.as_deref(), &choose)?;
+    let writing = args.out.options()?;
+    let result = guide::rerun(
+        &args.input,
+        &text,
+        args.source.as_deref(),
+        &choose,
+        &writing,
+    )?;
     for w in &result.warnings {
         eprintln!("fewlines: warning: {w}");
     }

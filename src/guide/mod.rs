@@ -16,6 +16,7 @@ pub mod splice;
 pub use curves::Guidance;
 
 use crate::raster::{self, load, ImageOptions, Stages};
+use crate::render::{self, Format, OutputOptions};
 use crate::{Drawing, Error, Result};
 use std::path::Path;
 
@@ -34,15 +35,17 @@ pub struct Rerun {
 }
 
 /// Re-runs the edited SVG `text` (read from `path`) with the guidance drawn
-/// in it. The source image is `source` when given, else the one embedded in
-/// the SVG. `choose` gets the stored parameters (the provenance's
-/// `parameters` object, `None` for an SVG fewlines did not write) and
-/// returns the options and the guidance kernel radius to run with.
+/// in it, rendering the new layers with `output` (style, page). The source
+/// image is `source` when given, else the one embedded in the SVG. `choose`
+/// gets the stored parameters (the provenance's `parameters` object, `None`
+/// for an SVG fewlines did not write) and returns the options and the
+/// guidance kernel radius to run with.
 pub fn rerun(
     path: &Path,
     text: &str,
     source: Option<&Path>,
     choose: &ChooseOptions,
+    output: &OutputOptions,
 ) -> Result<Rerun> {
     let doc = read::parse(path, text)?;
     let prov = read::provenance(path, &doc)?;
@@ -79,7 +82,9 @@ pub fn rerun(
     };
     drawing.provenance.seed = prov.as_ref().and_then(|p| p["seed"].as_u64()).unwrap_or(0);
     drawing.provenance.parameters["guide-radius"] = radius.into();
-    let fresh = crate::render::svg::to_string(&drawing);
+    let (bytes, _) = render::encode(&drawing, Format::Svg, output)?;
+    let fresh = String::from_utf8(bytes)
+        .map_err(|e| Error::BadParameter(format!("internal: the new SVG is not UTF-8: {e}")))?;
     let svg = splice::splice(text, &doc, &fresh, source.is_some())?;
     Ok(Rerun {
         svg,
