@@ -420,6 +420,23 @@ mod tests {
     }
 
     #[test]
+    fn a_page_of_another_aspect_maps_back_onto_the_pixel_grid() {
+        // 100×100 px page, viewBox 40×20: usvg centres it (xMidYMid meet).
+        let text = doc_with(
+            "<g id=\"lg\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\">\
+             <line x1=\"1\" y1=\"1\" x2=\"5\" y2=\"1\" stroke=\"black\"/></g>",
+        )
+        .replace(
+            "width=\"200mm\" height=\"100mm\"",
+            "width=\"100\" height=\"100\"",
+        );
+        let g = read(&text);
+        let line = &g.curves[0];
+        assert!((line[0] - Point::new(1.0, 1.0)).hypot() < 1e-4, "{line:?}");
+        assert!((line[line.len() - 1] - Point::new(5.0, 1.0)).hypot() < 1e-4);
+    }
+
+    #[test]
     fn missing_empty_and_hidden_layers_warn() {
         assert!(read(&doc_with("")).warnings[0].contains("no layer"));
         let empty = read(&doc_with(
