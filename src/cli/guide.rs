@@ -9,8 +9,11 @@ use clap::parser::ValueSource;
 use clap::{Args, CommandFactory};
 use fewlines::guide::{self, read};
 use fewlines::raster::{ImageOptions, Stages};
-use fewlines::render::write_atomic;
+use fewlines::render::{
+    encode, write_atomic, write_drawing_with, Format, OutputOptions, WriteReport,
+};
 use fewlines::{Drawing, Error};
+use kurbo::Point;
 use serde_json::Value;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -287,16 +290,33 @@ fn watch(args: &GuideArgs, output: &Path, explicit: &HashSet<String>) -> Result<
 }
 
 /// `fewlines image IN --guide GUIDE.svg`: the image drawn with the guidance
-/// curves of GUIDE.svg; warnings are printed.
+/// curves of GUIDE.svg, and those curves; warnings are printed.
 pub fn draw_with_guide(
     input: &Path,
     guide_svg: &Path,
     opts: &ImageOptions,
     radius: f32,
-) -> Result<(Drawing, Stages)> {
-    let (drawing, stages, warnings) = guide::draw_guided_file(input, guide_svg, opts, radius)?;
-    for w in &warnings {
+) -> Result<(Drawing, Stages, Vec<Vec<Point>>)> {
+    let (drawing, stages, guidance) = guide::draw_guided_file(input, guide_svg, opts, radius)?;
+    for w in &guidance.warnings {
         eprintln!("fewlines: warning: {w}");
     }
-    Ok((drawing, stages))
+    Ok((drawing, stages, guidance.curves))
+}
+
+/// Writes `drawing` like `fewlines image` does; an SVG gets `guides` in its
+/// guidance layer, so that `fewlines guide` on it re-runs with them.
+pub fn write_with_guides(
+    drawing: &Drawing,
+    path: &Path,
+    options: &OutputOptions,
+    guides: &[Vec<Point>],
+) -> Result<WriteReport> {
+    if guides.is_empty() || Format::from_path(path)? != Format::Svg {
+        return Ok(write_drawing_with(drawing, path, options)?);
+    }
+    let (bytes, report) = encode(drawing, Format::Svg, options)?;
+    let text = String::from_utf8_lossy(&bytes);
+    write_atomic(path, guide::splice::with_guides(&text, guides).as_bytes())?;
+    Ok(report)
 }

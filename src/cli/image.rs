@@ -5,7 +5,7 @@ use super::UsageError;
 use anyhow::Result;
 use clap::Args;
 use fewlines::raster::{debug::write_debug_images, draw_image_file, ImageOptions};
-use fewlines::render::{write_drawing_with, Format, OutputOptions};
+use fewlines::render::{Format, OutputOptions};
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -243,14 +243,17 @@ fn draw_one(
     (out_args, out): (&super::output::OutputArgs, &OutputOptions),
     guide: Option<(&Path, f32)>,
 ) -> Result<()> {
-    let (drawing, stages) = match guide {
+    let (drawing, stages, guides) = match guide {
         Some((g, radius)) => super::guide::draw_with_guide(input, g, opts, radius)?,
-        None => draw_image_file(input, opts)?,
+        None => {
+            let (drawing, stages) = draw_image_file(input, opts)?;
+            (drawing, stages, Vec::new())
+        }
     };
     if let Some(dir) = debug {
         write_debug_images(&stages, dir)?;
     }
-    let report = write_drawing_with(&drawing, output, out)?;
+    let report = super::guide::write_with_guides(&drawing, output, out, &guides)?;
     out_args.report(output, &report, out.placement(&drawing)?.mm_per_px);
     Ok(())
 }

@@ -95,13 +95,14 @@ pub fn rerun(
 
 /// Draws the image file `image` with the guidance drawn in the SVG `guide`,
 /// whose viewBox must be the image's pixel grid. Returns the drawing (with
-/// the source embedded), the stages and the warnings.
+/// the source embedded), the stages and the guidance read (curves and
+/// warnings).
 pub fn draw_guided_file(
     image: &Path,
     guide: &Path,
     opts: &ImageOptions,
     radius: f32,
-) -> Result<(Drawing, Stages, Vec<String>)> {
+) -> Result<(Drawing, Stages, Guidance)> {
     let loaded = load::load_image(image, &opts.limits)?;
     let (w, h) = (loaded.image.width(), loaded.image.height());
     let text = read::read_text(guide)?;
@@ -114,7 +115,7 @@ pub fn draw_guided_file(
     drawing.provenance.source = image.display().to_string();
     drawing.provenance.parameters["guide"] = guide.display().to_string().into();
     drawing.provenance.parameters["guide-radius"] = radius.into();
-    Ok((drawing, stages, guidance.warnings))
+    Ok((drawing, stages, guidance))
 }
 
 fn run(image: &image::DynamicImage, g: &Guidance, radius: f32, opts: &ImageOptions) -> Stages {

@@ -207,6 +207,49 @@ fn add_namespaces(element: &str, prefixes: &[(&str, &str)]) -> String {
     format!("{}{}{}", &element[..name_end], decl, &element[name_end..])
 }
 
+/// The empty guidance layer fewlines writes.
+const EMPTY_GUIDANCE: &str =
+    "<g id=\"layer-guidance\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\"/>";
+
+/// `svg`, as fewlines writes it, with `curves` (polylines in pixel
+/// coordinates) drawn in its empty guidance layer as the pen tool would,
+/// ids `guide-0001`…; unchanged if it has no empty guidance layer.
+pub fn with_guides(svg: &str, curves: &[Vec<kurbo::Point>]) -> String {
+    use crate::render::svg::num;
+    let Some(at) = svg.find(EMPTY_GUIDANCE) else {
+        return svg.to_string();
+    };
+    let mut layer = String::from(
+        "<g id=\"layer-guidance\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\">\n",
+    );
+    for (k, curve) in curves.iter().enumerate() {
+        let d: Vec<String> = curve
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                format!(
+                    "{}{} {}",
+                    if i == 0 { "M" } else { "L" },
+                    num(p.x),
+                    num(p.y)
+                )
+            })
+            .collect();
+        layer.push_str(&format!(
+            "<path id=\"guide-{:04}\" d=\"{}\" fill=\"none\" stroke=\"#ffcc00\" stroke-width=\"1\"/>\n",
+            k + 1,
+            d.join(" ")
+        ));
+    }
+    layer.push_str("</g>");
+    format!(
+        "{}{}{}",
+        &svg[..at],
+        layer,
+        &svg[at + EMPTY_GUIDANCE.len()..]
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -247,6 +290,21 @@ mod tests {
         assert_eq!(run(&out, false), out);
         // With a new source, the source layer is replaced too.
         assert!(!run(original, true).contains("source-image"));
+    }
+
+    #[test]
+    fn guides_go_into_the_empty_guidance_layer() {
+        let curves = vec![vec![
+            kurbo::Point::new(0.5, 1.0),
+            kurbo::Point::new(3.25, 2.0),
+        ]];
+        let out = with_guides(FRESH, &curves);
+        assert!(
+            out.contains("<path id=\"guide-0001\" d=\"M0.5 1 L3.25 2\""),
+            "{out}"
+        );
+        assert!(roxmltree::Document::parse(&out).is_ok());
+        assert_eq!(with_guides("<svg/>", &curves), "<svg/>");
     }
 
     #[test]
