@@ -234,6 +234,14 @@ fn broken_input_is_one_line_exit_2_and_nothing_written() {
     let (out, run) = guide(&st, "sourceless.svg", &sourceless, &[]);
     refused(&out, &run, "sourceless.svg", "no embedded source");
 
+    let mesh = text.replacen(
+        "input_kind&quot;:&quot;image",
+        "input_kind&quot;:&quot;mesh",
+        1,
+    );
+    let (out, run) = guide(&st, "mesh.svg", &mesh, &[]);
+    refused(&out, &run, "mesh.svg", "image drawings only");
+
     let bad_json = text.replacen("{&quot;generator", "{generator", 1);
     let (out, run) = guide(&st, "json.svg", &bad_json, &[]);
     refused(&out, &run, "json.svg", "not valid JSON");

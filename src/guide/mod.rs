@@ -55,6 +55,14 @@ pub fn rerun(
             "not written by fewlines (no provenance metadata); pass --source IMAGE",
         ));
     }
+    if let Some(kind) = prov.as_ref().and_then(|p| p["input_kind"].as_str()) {
+        if kind != "image" {
+            return Err(Error::bad_input(
+                path,
+                format!("drawn from a {kind}, not an image; guidance re-runs image drawings only"),
+            ));
+        }
+    }
     let (opts, radius) = choose(prov.as_ref().and_then(|p| p.get("parameters")))?;
     let loaded = match source {
         Some(src) => load::load_image(src, &opts.limits)?,
