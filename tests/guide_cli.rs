@@ -292,10 +292,17 @@ fn image_takes_guidance_from_any_svg_on_its_pixel_grid() {
     assert!(element_text(&b, "fewlines-provenance").contains("guide-radius"));
     // The guides travel in the result's guidance layer, so `guide` on it
     // re-runs with them.
-    assert_eq!(element_text(&b, "layer-guidance").matches("<path").count(), 3);
+    assert_eq!(
+        element_text(&b, "layer-guidance").matches("<path").count(),
+        3
+    );
     let rerun = dir.path().join("rerun.svg");
     let run = fewlines(&["guide", s(&guided), "-o", s(&rerun)]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let c = std::fs::read_to_string(&rerun).unwrap();
     assert_eq!(centre_lines_along(&c, 90.0), 1);
     let count = |t: &str| element_text(t, "layer-lines").matches("<path").count();
