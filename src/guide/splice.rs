@@ -104,19 +104,34 @@ pub fn splice(
             }
         }
     }
+    let mut anchors = old_parts.clone();
+    if let Some(src) = by_id(doc, SOURCE_LAYER) {
+        if !anchors.iter().any(|(id, _)| *id == SOURCE_LAYER) {
+            anchors.push((SOURCE_LAYER, src.range()));
+        }
+    }
+    // The fresh order has the source layer before the lines even when it is
+    // not replaced.
+    let order: Vec<&str> = generated(&fresh_doc, true)
+        .iter()
+        .map(|(id, _)| *id)
+        .collect();
     let (end_at, end_nl, close_tag) = root_content_end(original, doc);
     if close_tag.is_some() {
         edits.push((end_at - 2..end_at, ">".to_string()));
     }
-    for (k, (id, r)) in new_parts.iter().enumerate() {
+    for (id, r) in &new_parts {
         if old_parts.iter().any(|(o, _)| o == id) {
             continue;
         }
-        // After the nearest earlier part the document has, else at the end.
-        let at = new_parts[..k]
+        // After the nearest earlier part the document has (its source layer
+        // counts, replaced or not), else at the end of the root.
+        // A new guidance layer goes on top, where the user draws.
+        let idx = order.iter().position(|o| o == id).unwrap_or(0);
+        let at = order[..idx]
             .iter()
             .rev()
-            .find_map(|(prev, _)| old_parts.iter().find(|(o, _)| o == prev))
+            .find_map(|prev| anchors.iter().find(|(o, _)| o == prev))
             .map(|(_, range)| range.end);
         match at {
             Some(pos) => edits.push((pos..pos, format!("\n{}", text_of(r)))),
@@ -290,6 +305,20 @@ mod tests {
         assert_eq!(run(&out, false), out);
         // With a new source, the source layer is replaced too.
         assert!(!run(original, true).contains("source-image"));
+    }
+
+    #[test]
+    fn a_deleted_lines_layer_comes_back_after_the_source() {
+        let original = "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\"0 0 4 4\">\n\
+<metadata id=\"fewlines-provenance\">OLD</metadata>\n\
+<g id=\"layer-source\"><image id=\"source-image\"/></g>\n\
+<g id=\"mine\"/>\n</svg>\n";
+        let out = run(original, false);
+        let at = |needle: &str| out.find(needle).unwrap();
+        assert!(at("id=\"layer-source\"") < at("id=\"layer-lines\""));
+        assert!(at("id=\"layer-lines\"") < at("id=\"layer-centerlines\""));
+        assert!(at("id=\"layer-centerlines\"") < at("id=\"mine\""));
+        assert!(at("id=\"mine\"") < at("id=\"layer-guidance\""));
     }
 
     #[test]
