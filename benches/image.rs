@@ -36,7 +36,7 @@ fn benches(c: &mut Criterion) {
         });
         group.bench_function("strokes", |b| {
             b.iter(|| {
-                let stages = raster::run_stages(lum.clone(), s, s, &opts);
+                let stages = raster::run_stages(lum.clone(), s, s, &opts).unwrap();
                 raster::drawing_from_stages(&stages, &opts)
             })
         });

@@ -43,7 +43,7 @@ fn main() {
         .map(|c| extract::extract_strokes(c, &r, None, &mut scratch).len())
         .sum();
     lap("extract(1t)");
-    let stages = raster::run_stages(lum, w, h, &opts);
+    let stages = raster::run_stages(lum, w, h, &opts).expect("CPU backend");
     lap("all stages");
     let mut drawing = raster::drawing_from_stages(&stages, &opts);
     drawing.source = loaded.source;

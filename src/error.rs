@@ -18,6 +18,11 @@ pub enum Error {
     /// A parameter is out of its range.
     #[error("{0}")]
     BadParameter(String),
+    /// `--backend gpu` was asked for and the GPU could not do the work (no
+    /// adapter, a lost device, an image over the adapter's limits, or a
+    /// build without the `gpu` feature).
+    #[error("GPU backend: {0}")]
+    Gpu(String),
     /// Writing an output failed.
     #[error("{}: {cause}", path.display())]
     Write {
@@ -39,7 +44,10 @@ impl Error {
 
     /// True when the user's input or parameters are to blame (exit code 2).
     pub fn is_bad_input(&self) -> bool {
-        matches!(self, Error::BadInput { .. } | Error::BadParameter(_))
+        matches!(
+            self,
+            Error::BadInput { .. } | Error::BadParameter(_) | Error::Gpu(_)
+        )
     }
 }
 

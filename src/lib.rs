@@ -22,6 +22,8 @@
 pub mod curve;
 pub mod drawing;
 pub mod error;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 pub mod guide;
 pub mod mesh;
 pub mod raster;

@@ -49,7 +49,7 @@ fn a_disk_becomes_one_closed_stroke_on_its_circle() {
     let img = disk_image();
     let opts = ImageOptions::default();
     let (w, h) = (96, 96);
-    let stages = raster::run_stages(raster::load::luminance(&img), w, h, &opts);
+    let stages = raster::run_stages(raster::load::luminance(&img), w, h, &opts).unwrap();
     let ridge_pixels: Vec<usize> = (0..w * h).filter(|&i| stages.ridges.is_ridge[i]).collect();
     assert!(
         ridge_pixels.len() > 150,

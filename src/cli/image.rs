@@ -75,6 +75,11 @@ pub struct PipelineArgs {
     /// Largest image accepted, in pixels.
     #[arg(long, default_value_t = 100_000_000, value_name = "N")]
     pub max_pixels: u64,
+    /// Where the gradient, fields and ridges are computed: auto (a hardware
+    /// GPU if there is one, else the CPU), gpu (any adapter, software ones
+    /// included; an error if none works) or cpu.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "gpu", "cpu"])]
+    pub backend: String,
     /// Radius in pixels of the guidance weights around each guidance curve
     /// (§6, eqs. (12)–(13); default h_b).
     #[arg(long, value_name = "PX")]
@@ -133,6 +138,10 @@ impl PipelineArgs {
         o.strokes.keep_details = self.keep_details;
         o.branches = !self.no_branches;
         o.limits.max_pixels = self.max_pixels;
+        o.backend = self
+            .backend
+            .parse()
+            .map_err(|e: String| UsageError(format!("--backend: {e}")))?;
         Ok(o)
     }
 }
@@ -250,6 +259,12 @@ fn draw_one(
             (drawing, stages, Vec::new())
         }
     };
+    if let Some(w) = stages.backend.warning().filter(|_| guide.is_none()) {
+        // Once a process: a batch falls back for the same reason each time.
+        // (A guided run warns with the guidance's warnings.)
+        static WARNED: std::sync::Once = std::sync::Once::new();
+        WARNED.call_once(|| eprintln!("fewlines: warning: {w}"));
+    }
     if let Some(dir) = debug {
         write_debug_images(&stages, dir)?;
     }

@@ -80,7 +80,9 @@ pub fn rerun(
     let (w, h) = (loaded.image.width(), loaded.image.height());
     read::check_grid(path, &doc, w, h)?;
     let guidance = curves::read_guidance(path, &doc, w, h)?;
-    let stages = run(&loaded.image, &guidance, radius, &opts);
+    let stages = run(&loaded.image, &guidance, radius, &opts)?;
+    let mut warnings = guidance.warnings;
+    warnings.extend(stages.backend.warning());
     let mut drawing = raster::drawing_from_stages(&stages, &opts);
     drawing.source = loaded.source;
     drawing.provenance.source = match (source, &prov) {
@@ -97,7 +99,7 @@ pub fn rerun(
     Ok(Rerun {
         svg,
         drawing,
-        warnings: guidance.warnings,
+        warnings,
     })
 }
 
@@ -117,7 +119,9 @@ pub fn draw_guided_file(
     let doc = read::parse(guide, &text)?;
     read::check_grid(guide, &doc, w, h)?;
     let guidance = curves::read_guidance(guide, &doc, w, h)?;
-    let stages = run(&loaded.image, &guidance, radius, opts);
+    let mut guidance = guidance;
+    let stages = run(&loaded.image, &guidance, radius, opts)?;
+    guidance.warnings.extend(stages.backend.warning());
     let mut drawing = raster::drawing_from_stages(&stages, opts);
     drawing.source = loaded.source;
     drawing.provenance.source = image.display().to_string();
@@ -126,7 +130,12 @@ pub fn draw_guided_file(
     Ok((drawing, stages, guidance))
 }
 
-fn run(image: &image::DynamicImage, g: &Guidance, radius: f32, opts: &ImageOptions) -> Stages {
+fn run(
+    image: &image::DynamicImage,
+    g: &Guidance,
+    radius: f32,
+    opts: &ImageOptions,
+) -> Result<Stages> {
     let (w, h) = (image.width() as usize, image.height() as usize);
     raster::run_guided(load::luminance(image), w, h, &g.curves, radius, opts)
 }

@@ -121,6 +121,12 @@ impl Kernels {
     pub fn small_len(&self) -> usize {
         self.small_count
     }
+
+    /// The offsets (dx, dy) of the large disk in order, nearest first (the
+    /// small disk's are the first [`Kernels::small_len`]).
+    pub fn offsets(&self) -> impl Iterator<Item = [i32; 2]> + '_ {
+        self.ix.iter().zip(&self.iy).map(|(&x, &y)| [x, y])
+    }
 }
 
 /// The fitted line e_i of one pixel and the ellipse K'_i built on it.

@@ -5,6 +5,7 @@
 //! likelihood, blurriness, feature scale) → [`ridge`] → [`cluster`] →
 //! [`extract`] → [`strokes`] → a [`Drawing`].
 
+pub mod backend;
 pub mod cluster;
 pub mod corners;
 pub mod cost;
@@ -20,6 +21,7 @@ pub mod ridge;
 pub mod strokes;
 
 use crate::{Drawing, Provenance, Result, SourceImage};
+use backend::{Backend, BackendReport};
 use cluster::{Cluster, ClusterParams};
 use extract::{PixelPath, Scratch};
 use fields::{FieldParams, Fields};
@@ -47,6 +49,9 @@ pub struct ImageOptions {
     pub branches: bool,
     /// Size limits for decoding untrusted files.
     pub limits: ImageLimits,
+    /// Where the gradient, fields and ridges are computed (default CPU; the
+    /// command line's default is [`Backend::Auto`]).
+    pub backend: Backend,
 }
 
 impl Default for ImageOptions {
@@ -58,6 +63,7 @@ impl Default for ImageOptions {
             strokes: StrokeParams::default(),
             branches: true,
             limits: ImageLimits::default(),
+            backend: Backend::Cpu,
         }
     }
 }
@@ -104,21 +110,71 @@ pub struct Stages {
     pub clusters: Vec<Cluster>,
     /// The pixel paths extracted from the clusters.
     pub paths: Vec<PixelPath>,
+    /// Where the gradient, fields and ridges were computed.
+    pub backend: BackendReport,
 }
 
-/// Runs the pipeline on a luminance image up to the extracted paths.
-pub fn run_stages(luminance: Vec<f32>, width: usize, height: usize, opts: &ImageOptions) -> Stages {
+/// Runs the pipeline on a luminance image up to the extracted paths, with
+/// the gradient, fields and ridges on `opts.backend`. Fails only where
+/// [`Backend::Gpu`] was asked for and the GPU failed ([`crate::Error::Gpu`]).
+pub fn run_stages(
+    luminance: Vec<f32>,
+    width: usize,
+    height: usize,
+    opts: &ImageOptions,
+) -> Result<Stages> {
+    stages_on(luminance, width, height, opts, true)
+}
+
+/// [`run_stages`], with a GPU failure under [`Backend::Gpu`] an error when
+/// `strict`, else a fallback to the CPU.
+fn stages_on(
+    luminance: Vec<f32>,
+    width: usize,
+    height: usize,
+    opts: &ImageOptions,
+    strict: bool,
+) -> Result<Stages> {
+    let mut report = BackendReport::default();
+    #[allow(clippy::let_unit_value, unused_variables)]
+    let gpu = backend::try_gpu(
+        opts.backend,
+        strict,
+        &luminance,
+        (width, height),
+        &opts.fields,
+        None,
+        Some(opts.ridge_low),
+        &mut report,
+    )?;
+    #[cfg(feature = "gpu")]
+    if let Some(out) = gpu {
+        let ridges = match out.ridges {
+            Some(r) => r,
+            None => ridge::find_ridges(&out.fields.likelihood, width, height, opts.ridge_low),
+        };
+        return Ok(run_from_ridges(
+            luminance,
+            out.gradient,
+            out.fields,
+            ridges,
+            opts,
+            report,
+        ));
+    }
     let gradient = gradient::sobel(&luminance, width, height);
-    run_from_gradient(luminance, gradient, opts)
+    let mut stages = run_from_gradient(luminance, gradient, opts);
+    stages.backend = report;
+    Ok(stages)
 }
 
-/// Runs the pipeline from a (possibly guided) gradient.
+/// Runs the pipeline from a (possibly guided) gradient, on the CPU.
 pub fn run_from_gradient(luminance: Vec<f32>, gradient: Gradient, opts: &ImageOptions) -> Stages {
     let fields = fields::compute_fields(&gradient, &opts.fields);
     run_from_fields(luminance, gradient, fields, opts)
 }
 
-/// Runs the pipeline from computed fields (ridges onwards).
+/// Runs the pipeline from computed fields (ridges onwards, on the CPU).
 pub fn run_from_fields(
     luminance: Vec<f32>,
     gradient: Gradient,
@@ -127,6 +183,26 @@ pub fn run_from_fields(
 ) -> Stages {
     let (width, height) = (gradient.width, gradient.height);
     let ridges = ridge::find_ridges(&fields.likelihood, width, height, opts.ridge_low);
+    run_from_ridges(
+        luminance,
+        gradient,
+        fields,
+        ridges,
+        opts,
+        BackendReport::default(),
+    )
+}
+
+/// Runs the pipeline from computed ridges (clusters onwards).
+fn run_from_ridges(
+    luminance: Vec<f32>,
+    gradient: Gradient,
+    fields: Fields,
+    ridges: Ridges,
+    opts: &ImageOptions,
+    backend: BackendReport,
+) -> Stages {
+    let (width, height) = (gradient.width, gradient.height);
     let clusters = cluster::cluster_ridges(&ridges, &fields.likelihood, &opts.cluster_params());
     let branches = opts.branches.then_some(extract::Branches {
         likelihood: &fields.likelihood,
@@ -161,12 +237,15 @@ pub fn run_from_fields(
         ridges,
         clusters,
         paths,
+        backend,
     }
 }
 
 /// Runs the pipeline with user guidance (§6): the gradient is bent around
 /// `curves` (polylines in pixel coordinates) by eqs. (12)–(13), with kernel
-/// radius `radius` in pixels, before the fields are computed.
+/// radius `radius` in pixels, before the fields are computed. The
+/// guidance field is built on the CPU; the gradient, eqs. (12)–(13) and the
+/// fields run on `opts.backend`, the renormalisation and ridges on the CPU.
 pub fn run_guided(
     luminance: Vec<f32>,
     width: usize,
@@ -174,13 +253,39 @@ pub fn run_guided(
     curves: &[Vec<kurbo::Point>],
     radius: f32,
     opts: &ImageOptions,
-) -> Stages {
-    let mut gradient = gradient::sobel(&luminance, width, height);
+) -> Result<Stages> {
     let guide = guidance::field(curves, width, height, radius);
-    guidance::apply(&mut gradient, &guide);
-    let mut fields = fields::compute_fields(&gradient, &opts.fields);
+    let mut report = BackendReport::default();
+    #[allow(unused_variables)]
+    let gpu = backend::try_gpu(
+        opts.backend,
+        true,
+        &luminance,
+        (width, height),
+        &opts.fields,
+        Some(&guide),
+        None,
+        &mut report,
+    )?;
+    #[allow(unused_mut)]
+    let mut computed = None;
+    #[cfg(feature = "gpu")]
+    if let Some(out) = gpu {
+        computed = Some((out.gradient, out.fields));
+    }
+    let (gradient, mut fields) = match computed {
+        Some(done) => done,
+        None => {
+            let mut gradient = gradient::sobel(&luminance, width, height);
+            guidance::apply(&mut gradient, &guide);
+            let fields = fields::compute_fields(&gradient, &opts.fields);
+            (gradient, fields)
+        }
+    };
     guidance::renormalise(&mut fields, &guide);
-    run_from_fields(luminance, gradient, fields, opts)
+    let mut stages = run_from_fields(luminance, gradient, fields, opts);
+    stages.backend = report;
+    Ok(stages)
 }
 
 /// The strokes of a finished pipeline run, as a drawing with no source and
@@ -200,16 +305,36 @@ pub fn drawing_from_stages(stages: &Stages, opts: &ImageOptions) -> Drawing {
             generator: format!("fewlines {}", env!("CARGO_PKG_VERSION")),
             input_kind: "image".into(),
             source: String::new(),
-            parameters: opts.to_json(),
+            parameters: {
+                let mut p = opts.to_json();
+                p["backend"] = stages.backend.used().into();
+                p
+            },
             seed: 0,
         },
     }
 }
 
-/// Draws a decoded image (no source embedded).
+/// Draws a decoded image (no source embedded). A GPU failure falls back to
+/// the CPU here even under [`Backend::Gpu`] (see [`run_stages`] for the error).
 pub fn draw_image(image: &DynamicImage, opts: &ImageOptions) -> Drawing {
     let (w, h) = (image.width() as usize, image.height() as usize);
-    let stages = run_stages(load::luminance(image), w, h, opts);
+    let lum = load::luminance(image);
+    let stages = match stages_on(lum, w, h, opts, false) {
+        Ok(stages) => stages,
+        // Not strict: only the CPU path is left, and it cannot fail.
+        Err(_) => {
+            let cpu = ImageOptions {
+                backend: Backend::Cpu,
+                ..*opts
+            };
+            run_from_gradient(
+                load::luminance(image),
+                gradient::sobel(&load::luminance(image), w, h),
+                &cpu,
+            )
+        }
+    };
     drawing_from_stages(&stages, opts)
 }
 
@@ -220,7 +345,7 @@ pub fn draw_image_file(path: &Path, opts: &ImageOptions) -> Result<(Drawing, Sta
         loaded.image.width() as usize,
         loaded.image.height() as usize,
     );
-    let stages = run_stages(load::luminance(&loaded.image), w, h, opts);
+    let stages = run_stages(load::luminance(&loaded.image), w, h, opts)?;
     let mut drawing = drawing_from_stages(&stages, opts);
     drawing.source = loaded.source;
     drawing.provenance.source = path.display().to_string();

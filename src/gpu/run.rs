@@ -1,0 +1,609 @@
+//! Pipelines, buffers and the passes of one frame: upload, dispatch and
+//! readback, each a separate step so that benches can time them apart.
+
+use super::layout::{Params, Reduce};
+use super::{Gpu, GpuError};
+use crate::raster::fields::{FieldParams, Fields};
+use crate::raster::fit::Kernels;
+use crate::raster::gradient::Gradient;
+use crate::raster::guidance::GuidanceField;
+use crate::raster::ridge::Ridges;
+use std::borrow::Cow;
+use wgpu::util::DeviceExt;
+use wgpu::{BindGroup, Buffer, BufferUsages, ComputePipeline, Device};
+
+/// The fixed-point step of the likelihood accumulator (see
+/// `shaders/fit_splat.wgsl`): 2⁻²⁶, so that a u32 holds sums below 64.
+pub const ACC_STEP: f32 = 1.0 / (1u32 << 26) as f32;
+
+/// Side of the square workgroups of the per-pixel passes.
+const TILE: u32 = 16;
+/// Workgroups of the first reduction pass, and lanes of each (reduce.wgsl).
+const REDUCE_GROUPS: u32 = 256;
+
+/// Slots of the ranges buffer.
+const SLOT_NORM: u32 = 0;
+const SLOT_L: u32 = 1;
+const SLOT_BLUR: u32 = 2;
+const SLOT_SCALE: u32 = 3;
+const SLOT_MAG: u32 = 4;
+const SLOTS: u64 = 5;
+
+const COMMON: &str = include_str!("../../shaders/common.wgsl");
+
+/// The compiled compute pipelines.
+pub(super) struct Pipelines {
+    sobel: ComputePipeline,
+    split: ComputePipeline,
+    partial: ComputePipeline,
+    finish: ComputePipeline,
+    guide: ComputePipeline,
+    fit_splat: ComputePipeline,
+    resolve: ComputePipeline,
+    normalise: ComputePipeline,
+    ridges: ComputePipeline,
+}
+
+fn pipeline(device: &Device, source: &str, entry: &str) -> ComputePipeline {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(entry),
+        source: wgpu::ShaderSource::Wgsl(Cow::Owned(format!("{COMMON}\n{source}"))),
+    });
+    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(entry),
+        layout: None,
+        module: &module,
+        entry_point: Some(entry),
+        compilation_options: Default::default(),
+        cache: None,
+    })
+}
+
+impl Pipelines {
+    pub(super) fn new(device: &Device) -> Pipelines {
+        let gradient = include_str!("../../shaders/gradient.wgsl");
+        let reduce = include_str!("../../shaders/reduce.wgsl");
+        Pipelines {
+            sobel: pipeline(device, gradient, "sobel"),
+            split: pipeline(
+                device,
+                include_str!("../../shaders/gradient_split.wgsl"),
+                "split",
+            ),
+            partial: pipeline(device, reduce, "partial"),
+            finish: pipeline(device, reduce, "finish"),
+            guide: pipeline(device, include_str!("../../shaders/guidance.wgsl"), "guide"),
+            fit_splat: pipeline(
+                device,
+                include_str!("../../shaders/fit_splat.wgsl"),
+                "fit_splat",
+            ),
+            resolve: pipeline(device, include_str!("../../shaders/fields.wgsl"), "resolve"),
+            normalise: pipeline(
+                device,
+                include_str!("../../shaders/normalise.wgsl"),
+                "normalise",
+            ),
+            ridges: pipeline(device, include_str!("../../shaders/ridge.wgsl"), "ridges"),
+        }
+    }
+}
+
+/// What a frame reads back.
+#[derive(Clone, Debug)]
+pub struct GpuOutput {
+    /// The (possibly guided) gradient.
+    pub gradient: Gradient,
+    /// The normalised fields and the fitting errors.
+    pub fields: Fields,
+    /// The ridges of the likelihood, where asked for.
+    pub ridges: Option<Ridges>,
+}
+
+/// One reduction: its uniform and the bind groups of its two passes.
+struct Reduction {
+    partial: BindGroup,
+    finish: BindGroup,
+    _uniform: Buffer,
+}
+
+/// The buffers and bind groups of one image size and kernel pair, kept
+/// between runs.
+pub struct Frame {
+    width: u32,
+    height: u32,
+    params: Params,
+    field_params: FieldParams,
+    lum: Buffer,
+    dir: Buffer,
+    mag: Buffer,
+    e_small: Buffer,
+    e_large: Buffer,
+    acc: Buffer,
+    likelihood: Buffer,
+    blur: Buffer,
+    scale: Buffer,
+    /// The raw gradient, reused for the ridge normals.
+    raw: Buffer,
+    /// The gradient norms, reused for the ridge offsets.
+    norm: Buffer,
+    guide_weight: Buffer,
+    guide_normal: Buffer,
+    groups: [BindGroup; 7],
+    uniform: Buffer,
+    _offsets: Buffer,
+    _partials: Buffer,
+    reduce_norm: Reduction,
+    reduce_mag: Reduction,
+    reduce_fields: [Reduction; 3],
+    guided: bool,
+}
+
+fn storage(device: &Device, label: &str, size: u64, extra: BufferUsages) -> Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16),
+        usage: BufferUsages::STORAGE | extra,
+        mapped_at_creation: false,
+    })
+}
+
+fn bind(device: &Device, pipeline: &ComputePipeline, buffers: &[(u32, &Buffer)]) -> BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .map(|&(binding, b)| wgpu::BindGroupEntry {
+            binding,
+            resource: b.as_entire_binding(),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    })
+}
+
+impl Gpu {
+    /// Checks that a `width`×`height` image fits the device's limits, and
+    /// says which limit it breaks if not.
+    pub fn check_limits(&self, width: usize, height: usize) -> Result<(), GpuError> {
+        let l = &self.limits;
+        let n = width as u64 * height as u64;
+        let largest = n * 8; // vec2<f32> per pixel
+        let max_binding = l.max_storage_buffer_binding_size;
+        let too = |what: &str, need: u64, have: u64| {
+            GpuError::new(format!(
+                "{}×{} is too large for {} ({what} {need} > {have})",
+                width, height, self.info.name
+            ))
+        };
+        if largest > l.max_buffer_size {
+            return Err(too("max_buffer_size", largest, l.max_buffer_size));
+        }
+        if largest > u64::from(max_binding) {
+            return Err(too(
+                "max_storage_buffer_binding_size",
+                largest,
+                u64::from(max_binding),
+            ));
+        }
+        let groups = (width.max(height) as u64).div_ceil(u64::from(TILE));
+        let max_groups = u64::from(l.max_compute_workgroups_per_dimension);
+        if groups > max_groups {
+            return Err(too(
+                "max_compute_workgroups_per_dimension",
+                groups,
+                max_groups,
+            ));
+        }
+        if n >= u64::from(u32::MAX) {
+            return Err(too("pixels", n, u64::from(u32::MAX)));
+        }
+        if l.max_compute_invocations_per_workgroup < TILE * TILE
+            || l.max_compute_workgroup_size_x < REDUCE_GROUPS
+            || l.max_storage_buffers_per_shader_stage < 6
+        {
+            return Err(GpuError::new(format!(
+                "{}: compute limits below what the shaders need",
+                self.info.name
+            )));
+        }
+        Ok(())
+    }
+
+    /// Allocates the buffers of a `width`×`height` frame with kernels `fp`.
+    pub fn frame(&self, width: usize, height: usize, fp: &FieldParams) -> Result<Frame, GpuError> {
+        if width == 0 || height == 0 {
+            return Err(GpuError::new("an empty image has nothing to compute"));
+        }
+        self.check_limits(width, height)?;
+        let d = &self.device;
+        let p = &self.pipelines;
+        let n = (width * height) as u64;
+        let kernels = Kernels::new(fp.small_kernel, fp.large_kernel, width);
+        let offsets: Vec<[i32; 2]> = kernels.offsets().collect();
+        let params = Params {
+            width: width as u32,
+            height: height as u32,
+            small_count: kernels.small_len() as u32,
+            large_count: kernels.len() as u32,
+            small_radius: kernels.small_radius,
+            large_radius: kernels.large_radius,
+            ridge_low: 0.0,
+            acc_step: ACC_STEP,
+        };
+        let uniform = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("params"),
+            contents: bytemuck::bytes_of(&params),
+            usage: BufferUsages::UNIFORM | BufferUsages::COPY_DST,
+        });
+        let offsets = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("offsets"),
+            contents: bytemuck::cast_slice(&offsets),
+            usage: BufferUsages::STORAGE,
+        });
+        let dst = BufferUsages::COPY_DST;
+        let src = BufferUsages::COPY_SRC;
+        let lum = storage(d, "lum", n * 4, dst | src);
+        let raw = storage(d, "raw", n * 8, src);
+        let norm = storage(d, "norm", n * 4, src);
+        let dir = storage(d, "dir", n * 8, src);
+        let mag = storage(d, "mag", n * 4, src);
+        let e_small = storage(d, "e_small", n * 4, src);
+        let e_large = storage(d, "e_large", n * 4, src);
+        let acc = storage(d, "acc", n * 4, dst);
+        let likelihood = storage(d, "likelihood", n * 4, src);
+        let blur = storage(d, "blur", n * 4, src);
+        let scale = storage(d, "scale", n * 4, src);
+        let guide_weight = storage(d, "guide_weight", n * 4, dst);
+        let guide_normal = storage(d, "guide_normal", n * 8, dst);
+        let partials = storage(
+            d,
+            "partials",
+            u64::from(REDUCE_GROUPS) * 8,
+            BufferUsages::empty(),
+        );
+        let ranges = storage(d, "ranges", SLOTS * 8, src);
+        let u = &uniform;
+        let groups = [
+            bind(d, &p.sobel, &[(0, u), (1, &lum), (2, &raw), (3, &norm)]),
+            bind(
+                d,
+                &p.split,
+                &[
+                    (0, u),
+                    (1, &raw),
+                    (2, &norm),
+                    (3, &ranges),
+                    (4, &dir),
+                    (5, &mag),
+                ],
+            ),
+            bind(
+                d,
+                &p.guide,
+                &[
+                    (0, u),
+                    (1, &guide_weight),
+                    (2, &guide_normal),
+                    (3, &ranges),
+                    (4, &dir),
+                    (5, &mag),
+                ],
+            ),
+            bind(
+                d,
+                &p.fit_splat,
+                &[
+                    (0, u),
+                    (1, &dir),
+                    (2, &mag),
+                    (3, &offsets),
+                    (4, &e_small),
+                    (5, &e_large),
+                    (6, &acc),
+                ],
+            ),
+            bind(
+                d,
+                &p.resolve,
+                &[
+                    (0, u),
+                    (1, &acc),
+                    (2, &e_small),
+                    (3, &e_large),
+                    (4, &likelihood),
+                    (5, &blur),
+                    (6, &scale),
+                ],
+            ),
+            bind(
+                d,
+                &p.normalise,
+                &[
+                    (0, u),
+                    (1, &ranges),
+                    (2, &likelihood),
+                    (3, &blur),
+                    (4, &scale),
+                ],
+            ),
+            // The ridge test writes is_ridge over lum, normals over raw and
+            // offsets over norm: none is needed again in the frame.
+            bind(
+                d,
+                &p.ridges,
+                &[(0, u), (1, &likelihood), (2, &lum), (3, &raw), (4, &norm)],
+            ),
+        ];
+        let reduction = |values: &Buffer, slot: u32| {
+            let r = Reduce {
+                count: n as u32,
+                slot,
+                pad0: 0,
+                pad1: 0,
+            };
+            let ub = d.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("reduce"),
+                contents: bytemuck::bytes_of(&r),
+                usage: BufferUsages::UNIFORM,
+            });
+            Reduction {
+                partial: bind(d, &p.partial, &[(0, &ub), (1, values), (2, &partials)]),
+                finish: bind(d, &p.finish, &[(0, &ub), (2, &partials), (3, &ranges)]),
+                _uniform: ub,
+            }
+        };
+        let reduce_norm = reduction(&norm, SLOT_NORM);
+        let reduce_mag = reduction(&mag, SLOT_MAG);
+        let reduce_fields = [
+            reduction(&likelihood, SLOT_L),
+            reduction(&blur, SLOT_BLUR),
+            reduction(&scale, SLOT_SCALE),
+        ];
+        let frame = Frame {
+            width: width as u32,
+            height: height as u32,
+            params,
+            field_params: *fp,
+            lum,
+            dir,
+            mag,
+            e_small,
+            e_large,
+            acc,
+            likelihood,
+            blur,
+            scale,
+            raw,
+            norm,
+            guide_weight,
+            guide_normal,
+            groups,
+            reduce_norm,
+            reduce_mag,
+            reduce_fields,
+            guided: false,
+            uniform,
+            _offsets: offsets,
+            _partials: partials,
+        };
+        self.wait()?;
+        Ok(frame)
+    }
+
+    /// Uploads the luminance (and the guidance field, if any) of a frame,
+    /// and T_l for the ridge test.
+    pub fn upload(
+        &self,
+        frame: &mut Frame,
+        luminance: &[f32],
+        guide: Option<&GuidanceField>,
+        ridge_low: f32,
+    ) -> Result<(), GpuError> {
+        let n = (frame.width * frame.height) as usize;
+        if luminance.len() != n {
+            return Err(GpuError::new("luminance does not match the frame's size"));
+        }
+        self.queue
+            .write_buffer(&frame.lum, 0, bytemuck::cast_slice(luminance));
+        frame.guided = false;
+        if let Some(g) = guide {
+            if g.weight.len() != n || g.normal.len() != n {
+                return Err(GpuError::new("guidance does not match the frame's size"));
+            }
+            self.queue
+                .write_buffer(&frame.guide_weight, 0, bytemuck::cast_slice(&g.weight));
+            self.queue
+                .write_buffer(&frame.guide_normal, 0, bytemuck::cast_slice(&g.normal));
+            frame.guided = true;
+        }
+        frame.params.ridge_low = ridge_low;
+        self.queue
+            .write_buffer(&frame.uniform, 0, bytemuck::bytes_of(&frame.params));
+        self.queue.submit([]);
+        self.wait()
+    }
+
+    /// Runs every pass of a frame on what was uploaded and waits for it;
+    /// with `ridges`, the ridge test too.
+    pub fn dispatch(&self, frame: &Frame, ridges: bool) -> Result<(), GpuError> {
+        let p = &self.pipelines;
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        enc.clear_buffer(&frame.acc, 0, None);
+        let grid = (frame.width.div_ceil(TILE), frame.height.div_ceil(TILE));
+        let pass = |enc: &mut wgpu::CommandEncoder,
+                    pipe: &ComputePipeline,
+                    bg: &BindGroup,
+                    g: (u32, u32)| {
+            let mut cp = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: None,
+                timestamp_writes: None,
+            });
+            cp.set_pipeline(pipe);
+            cp.set_bind_group(0, bg, &[]);
+            cp.dispatch_workgroups(g.0, g.1, 1);
+        };
+        let reduce = |enc: &mut wgpu::CommandEncoder, r: &Reduction| {
+            pass(enc, &p.partial, &r.partial, (REDUCE_GROUPS, 1));
+            pass(enc, &p.finish, &r.finish, (1, 1));
+        };
+        let g = &frame.groups;
+        pass(&mut enc, &p.sobel, &g[0], grid);
+        reduce(&mut enc, &frame.reduce_norm);
+        pass(&mut enc, &p.split, &g[1], grid);
+        if frame.guided {
+            reduce(&mut enc, &frame.reduce_mag);
+            pass(&mut enc, &p.guide, &g[2], grid); // eqs. (12)–(13)
+        }
+        pass(&mut enc, &p.fit_splat, &g[3], grid); // eqs. (1)–(3), (7)–(9)
+        pass(&mut enc, &p.resolve, &g[4], grid); // eqs. (6), (9), (10)
+        for r in &frame.reduce_fields {
+            reduce(&mut enc, r);
+        }
+        pass(&mut enc, &p.normalise, &g[5], grid);
+        if ridges {
+            pass(&mut enc, &p.ridges, &g[6], grid);
+        }
+        self.queue.submit([enc.finish()]);
+        self.wait()
+    }
+
+    /// Reads a dispatched frame back into the CPU's types.
+    pub fn read(&self, frame: &Frame, ridges: bool) -> Result<GpuOutput, GpuError> {
+        let n = (frame.width * frame.height) as u64;
+        let mut sources: Vec<(&Buffer, u64)> = vec![
+            (&frame.dir, n * 8),
+            (&frame.mag, n * 4),
+            (&frame.e_small, n * 4),
+            (&frame.e_large, n * 4),
+            (&frame.likelihood, n * 4),
+            (&frame.blur, n * 4),
+            (&frame.scale, n * 4),
+        ];
+        if ridges {
+            sources.extend([
+                (&frame.lum, n * 4),
+                (&frame.raw, n * 8),
+                (&frame.norm, n * 4),
+            ]);
+        }
+        let mut enc = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        let staging: Vec<Buffer> = sources
+            .iter()
+            .map(|&(b, size)| {
+                let s = self.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("staging"),
+                    size,
+                    usage: BufferUsages::MAP_READ | BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                enc.copy_buffer_to_buffer(b, 0, &s, 0, size);
+                s
+            })
+            .collect();
+        self.queue.submit([enc.finish()]);
+        let (tx, rx) = std::sync::mpsc::channel();
+        for (k, s) in staging.iter().enumerate() {
+            let tx = tx.clone();
+            s.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send((k, r));
+            });
+        }
+        drop(tx);
+        self.wait()?;
+        for (_, r) in rx.iter() {
+            r.map_err(|e| GpuError::new(format!("{}: reading back: {e}", self.info.name)))?;
+        }
+        let mut data: Vec<Vec<u8>> = Vec::with_capacity(staging.len());
+        for s in &staging {
+            let v = s
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|e| GpuError::new(format!("{}: reading back: {e}", self.info.name)))?
+                .to_vec();
+            s.unmap();
+            data.push(v);
+        }
+        let f32s = |bytes: Vec<u8>| -> Vec<f32> { bytemuck::pod_collect_to_vec(&bytes) };
+        let pairs = |bytes: Vec<u8>| -> Vec<[f32; 2]> { bytemuck::pod_collect_to_vec(&bytes) };
+        let (w, h) = (frame.width as usize, frame.height as usize);
+        let ridges = if ridges {
+            let offset = f32s(data.pop().unwrap_or_default());
+            let normal = pairs(data.pop().unwrap_or_default());
+            let flags: Vec<u32> = bytemuck::pod_collect_to_vec(&data.pop().unwrap_or_default());
+            Some(Ridges {
+                width: w,
+                height: h,
+                is_ridge: flags.iter().map(|&f| f != 0).collect(),
+                normal,
+                offset,
+            })
+        } else {
+            None
+        };
+        let mut it = data.into_iter();
+        let mut next = || it.next().unwrap_or_default();
+        let dir = pairs(next());
+        let mag = f32s(next());
+        let error_small = f32s(next());
+        let error_large = f32s(next());
+        let likelihood = f32s(next());
+        let blurriness = f32s(next());
+        let feature_scale = f32s(next());
+        Ok(GpuOutput {
+            gradient: Gradient {
+                width: w,
+                height: h,
+                dir,
+                mag,
+            },
+            fields: Fields {
+                width: w,
+                height: h,
+                likelihood,
+                blurriness,
+                feature_scale,
+                error_small,
+                error_large,
+            },
+            ridges,
+        })
+    }
+
+    /// The whole GPU stage for one image: luminance (row-major,
+    /// `width`×`height`) to gradient, fields and, with `ridge_low`, ridges.
+    /// The frame's buffers are kept for the next call of the same size.
+    pub fn compute(
+        &self,
+        luminance: &[f32],
+        width: usize,
+        height: usize,
+        fp: &FieldParams,
+        guide: Option<&GuidanceField>,
+        ridge_low: Option<f32>,
+    ) -> Result<GpuOutput, GpuError> {
+        let mut warm = self
+            .warm
+            .lock()
+            .map_err(|_| GpuError::new("the GPU state was poisoned by an earlier failure"))?;
+        let reuse = warm.as_ref().is_some_and(|f| {
+            (f.width as usize, f.height as usize) == (width, height) && f.field_params == *fp
+        });
+        if !reuse {
+            *warm = None;
+            *warm = Some(self.frame(width, height, fp)?);
+        }
+        let Some(frame) = warm.as_mut() else {
+            return Err(GpuError::new("no frame"));
+        };
+        let ridges = ridge_low.is_some();
+        self.upload(frame, luminance, guide, ridge_low.unwrap_or(0.0))?;
+        self.dispatch(frame, ridges)?;
+        self.read(frame, ridges)
+    }
+}

@@ -1,0 +1,326 @@
+//! The GPU stage against the CPU reference on every fixture image: fields
+//! within 1e-4 after normalisation, ridge maps equal except at ties, the
+//! same strokes within 1 %, and guidance (eqs. (12)–(13)) alike.
+//!
+//! Without any adapter these tests skip with a message; with
+//! `FEWLINES_REQUIRE_GPU=1` (CI, which installs lavapipe) they fail instead.
+#![cfg(feature = "gpu")]
+
+use fewlines::gpu::{AdapterPolicy, Gpu, GpuOutput};
+use fewlines::raster::backend::Backend;
+use fewlines::raster::fields::{compute_fields, FieldParams, Fields};
+use fewlines::raster::gradient::{sobel, Gradient};
+use fewlines::raster::guidance;
+use fewlines::raster::ridge::{find_ridges, Ridges};
+use fewlines::raster::{self, load, ImageLimits, ImageOptions};
+use kurbo::Point;
+use std::path::PathBuf;
+
+/// Absolute tolerance on the normalised fields.
+const FIELD_TOL: f32 = 1e-4;
+
+fn gpu() -> Option<&'static Gpu> {
+    match Gpu::shared(AdapterPolicy::Any) {
+        Ok(g) => Some(g),
+        Err(e) if std::env::var("FEWLINES_REQUIRE_GPU").as_deref() == Ok("1") => {
+            panic!("FEWLINES_REQUIRE_GPU=1 but no GPU adapter works: {e}")
+        }
+        Err(e) => {
+            eprintln!("skipping GPU parity: {e} (set FEWLINES_REQUIRE_GPU=1 to fail instead)");
+            None
+        }
+    }
+}
+
+fn fixtures() -> Vec<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/images");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .collect();
+    v.sort();
+    assert!(v.len() >= 10, "fixtures missing");
+    v
+}
+
+fn luminance(path: &PathBuf) -> (Vec<f32>, usize, usize) {
+    let img = load::load_image(path, &ImageLimits::default())
+        .unwrap()
+        .image;
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    (load::luminance(&img), w, h)
+}
+
+/// The largest absolute difference of two fields and where it is.
+fn worst(a: &[f32], b: &[f32]) -> (f32, usize) {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .enumerate()
+        .map(|(i, (x, y))| ((x - y).abs(), i))
+        .fold((0.0, 0), |m, d| if d.0 > m.0 { d } else { m })
+}
+
+fn assert_close(name: &str, what: &str, a: &[f32], b: &[f32], tol: f32) {
+    let (d, i) = worst(a, b);
+    assert!(
+        d <= tol,
+        "{name}: {what} differs by {d} at pixel {i} (cpu {}, gpu {})",
+        a[i],
+        b[i]
+    );
+}
+
+fn assert_gradients_close(name: &str, cpu: &Gradient, gpu: &Gradient) {
+    assert_close(name, "ĝ", &cpu.mag, &gpu.mag, 1e-5);
+    let flat = |g: &Gradient| g.dir.iter().flatten().copied().collect::<Vec<f32>>();
+    assert_close(name, "g/|g|", &flat(cpu), &flat(gpu), 1e-4);
+}
+
+fn assert_fields_close(name: &str, cpu: &Fields, gpu: &Fields) {
+    assert_eq!((cpu.width, cpu.height), (gpu.width, gpu.height));
+    assert_close(
+        name,
+        "E(h_d)",
+        &cpu.error_small,
+        &gpu.error_small,
+        FIELD_TOL,
+    );
+    assert_close(
+        name,
+        "E(h_b)",
+        &cpu.error_large,
+        &gpu.error_large,
+        FIELD_TOL,
+    );
+    assert_close(name, "L", &cpu.likelihood, &gpu.likelihood, FIELD_TOL);
+    assert_close(name, "b", &cpu.blurriness, &gpu.blurriness, FIELD_TOL);
+    assert_close(name, "f", &cpu.feature_scale, &gpu.feature_scale, FIELD_TOL);
+}
+
+/// Whether the ridge test of pixel `i` is a tie on the CPU's likelihood `l`:
+/// one of its comparisons (threshold, Hessian sign, either neighbour along
+/// the normal) is decided by less than `tol`, so a rounding difference
+/// within the field tolerance may decide it the other way.
+fn is_tie(l: &[f32], w: usize, h: usize, i: usize, low: f32, tol: f32) -> bool {
+    let at = |x: isize, y: isize| {
+        l[y.clamp(0, h as isize - 1) as usize * w + x.clamp(0, w as isize - 1) as usize]
+    };
+    let sample = |x: f32, y: f32| {
+        let (fx, fy) = (x.floor(), y.floor());
+        let (ax, ay) = (x - fx, y - fy);
+        let (ix, iy) = (fx as isize, fy as isize);
+        let top = at(ix, iy) * (1.0 - ax) + at(ix + 1, iy) * ax;
+        let bottom = at(ix, iy + 1) * (1.0 - ax) + at(ix + 1, iy + 1) * ax;
+        top * (1.0 - ay) + bottom * ay
+    };
+    let v = l[i];
+    if (v - low.max(fewlines::raster::ridge::RIDGE_NOISE_FLOOR)).abs() < tol {
+        return true;
+    }
+    let (x, y) = ((i % w) as isize, (i / w) as isize);
+    let lxx = at(x + 1, y) - 2.0 * v + at(x - 1, y);
+    let lyy = at(x, y + 1) - 2.0 * v + at(x, y - 1);
+    let lxy = 0.25 * (at(x + 1, y + 1) - at(x + 1, y - 1) - at(x - 1, y + 1) + at(x - 1, y - 1));
+    let (lambda, n) = fewlines::raster::fit::smallest_eigen(lxx, lxy, lyy);
+    if lambda.abs() < 4.0 * tol {
+        return true;
+    }
+    let ahead = sample(x as f32 + n[0], y as f32 + n[1]);
+    let behind = sample(x as f32 - n[0], y as f32 - n[1]);
+    (v - ahead).abs() < tol || (v - behind).abs() < tol
+}
+
+/// Ridge maps equal except at ties; returns the number of tie differences.
+fn assert_ridges_match(name: &str, l: &[f32], cpu: &Ridges, gpu: &Ridges, low: f32) -> usize {
+    let (w, h) = (cpu.width, cpu.height);
+    let mut ties = 0;
+    for i in 0..w * h {
+        if cpu.is_ridge[i] == gpu.is_ridge[i] {
+            if cpu.is_ridge[i] {
+                let dot = cpu.normal[i][0] * gpu.normal[i][0] + cpu.normal[i][1] * gpu.normal[i][1];
+                assert!(dot.abs() > 0.99, "{name}: ridge normal differs at {i}");
+            }
+            continue;
+        }
+        assert!(
+            is_tie(l, w, h, i, low, 2.0 * FIELD_TOL),
+            "{name}: pixel ({}, {}) is a ridge on the {} only, and not at a tie",
+            i % w,
+            i / w,
+            if cpu.is_ridge[i] { "CPU" } else { "GPU" }
+        );
+        ties += 1;
+    }
+    ties
+}
+
+#[test]
+fn gpu_fields_and_ridges_match_the_cpu_on_every_fixture() {
+    let Some(gpu) = gpu() else { return };
+    let params = FieldParams::default();
+    for path in fixtures() {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let (lum, w, h) = luminance(&path);
+        let grad = sobel(&lum, w, h);
+        let cpu = compute_fields(&grad, &params);
+        let cpu_ridges = find_ridges(&cpu.likelihood, w, h, 0.0);
+        let out: GpuOutput = gpu
+            .compute(&lum, w, h, &params, None, Some(0.0))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_gradients_close(&name, &grad, &out.gradient);
+        assert_fields_close(&name, &cpu, &out.fields);
+        let ties = assert_ridges_match(
+            &name,
+            &cpu.likelihood,
+            &cpu_ridges,
+            out.ridges.as_ref().unwrap(),
+            0.0,
+        );
+        let count = cpu_ridges.is_ridge.iter().filter(|&&r| r).count();
+        eprintln!("{name}: {w}×{h}, {count} ridge pixels, {ties} differ at ties");
+    }
+}
+
+#[test]
+fn other_kernels_match_too() {
+    let Some(gpu) = gpu() else { return };
+    let (lum, w, h) = luminance(
+        &fixtures()
+            .into_iter()
+            .find(|p| p.ends_with("text.png"))
+            .unwrap(),
+    );
+    for (small, large) in [(2.0, 2.0), (1.5, 4.5), (4.0, 11.0)] {
+        let params = FieldParams {
+            small_kernel: small,
+            large_kernel: large,
+        };
+        let cpu = compute_fields(&sobel(&lum, w, h), &params);
+        let out = gpu.compute(&lum, w, h, &params, None, None).unwrap();
+        assert!(out.ridges.is_none());
+        assert_fields_close(
+            &format!("text.png h_d={small} h_b={large}"),
+            &cpu,
+            &out.fields,
+        );
+    }
+}
+
+/// Total length of a drawing's stroke curves, in pixels.
+fn total_length(d: &fewlines::Drawing) -> f64 {
+    use kurbo::ParamCurveArclen;
+    d.strokes
+        .iter()
+        .flat_map(|s| s.curve.segments())
+        .map(|seg| seg.arclen(1e-3))
+        .sum()
+}
+
+#[test]
+fn the_same_strokes_within_one_percent() {
+    if gpu().is_none() {
+        return;
+    }
+    for path in fixtures() {
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let img = load::load_image(&path, &ImageLimits::default())
+            .unwrap()
+            .image;
+        let cpu_opts = ImageOptions::default();
+        let gpu_opts = ImageOptions {
+            backend: Backend::Gpu,
+            ..cpu_opts
+        };
+        let (lum, w, h) = (
+            load::luminance(&img),
+            img.width() as usize,
+            img.height() as usize,
+        );
+        let on_gpu = raster::run_stages(lum.clone(), w, h, &gpu_opts).unwrap();
+        assert_eq!(on_gpu.backend.used(), "gpu", "{name}");
+        let cpu = raster::drawing_from_stages(
+            &raster::run_stages(lum, w, h, &cpu_opts).unwrap(),
+            &cpu_opts,
+        );
+        let gpu = raster::drawing_from_stages(&on_gpu, &gpu_opts);
+        let (nc, ng) = (cpu.strokes.len(), gpu.strokes.len());
+        let allowed = nc / 100;
+        assert!(
+            nc.abs_diff(ng) <= allowed,
+            "{name}: {nc} strokes on the CPU, {ng} on the GPU"
+        );
+        let (lc, lg) = (total_length(&cpu), total_length(&gpu));
+        assert!(
+            (lc - lg).abs() <= 0.01 * lc.max(1.0),
+            "{name}: stroke length {lc:.1} px on the CPU, {lg:.1} on the GPU"
+        );
+        assert_eq!(gpu.provenance.parameters["backend"], "gpu");
+        assert_eq!(cpu.provenance.parameters["backend"], "cpu");
+        eprintln!("{name}: {nc} / {ng} strokes, {lc:.1} / {lg:.1} px");
+    }
+}
+
+#[test]
+fn guidance_on_the_gpu_equals_guidance_on_the_cpu() {
+    let Some(gpu) = gpu() else { return };
+    let path = fixtures()
+        .into_iter()
+        .find(|p| p.ends_with("camera.png"))
+        .unwrap();
+    let (lum, w, h) = luminance(&path);
+    let curves = vec![
+        vec![
+            Point::new(40.0, 60.5),
+            Point::new(300.0, 90.0),
+            Point::new(470.0, 400.0),
+        ],
+        vec![Point::new(256.0, 10.0), Point::new(250.0, 500.0)],
+    ];
+    let params = FieldParams::default();
+    let guide = guidance::field(&curves, w, h, params.large_kernel);
+    assert!(guide.weight.iter().any(|&x| x > 0.5));
+    let mut grad = sobel(&lum, w, h);
+    guidance::apply(&mut grad, &guide);
+    let cpu = compute_fields(&grad, &params);
+    let out = gpu
+        .compute(&lum, w, h, &params, Some(&guide), None)
+        .unwrap();
+    assert_gradients_close("guided camera.png", &grad, &out.gradient);
+    assert_fields_close("guided camera.png", &cpu, &out.fields);
+    // Through the library's guided run, renormalisation included.
+    let opts = ImageOptions {
+        backend: Backend::Gpu,
+        ..ImageOptions::default()
+    };
+    let g = raster::run_guided(lum.clone(), w, h, &curves, 7.0, &opts).unwrap();
+    let c = raster::run_guided(lum, w, h, &curves, 7.0, &ImageOptions::default()).unwrap();
+    assert_eq!((g.backend.used(), c.backend.used()), ("gpu", "cpu"));
+    assert_fields_close("run_guided camera.png", &c.fields, &g.fields);
+    // The same frame again, unguided: the guidance does not stick.
+    let plain = gpu
+        .compute(&luminance(&path).0, w, h, &params, None, None)
+        .unwrap();
+    assert_fields_close(
+        "camera.png after guidance",
+        &compute_fields(&sobel(&luminance(&path).0, w, h), &params),
+        &plain.fields,
+    );
+}
+
+#[test]
+fn images_over_the_limits_are_errors_not_panics() {
+    let Some(gpu) = gpu() else { return };
+    let side = (gpu.limits().max_compute_workgroups_per_dimension as usize + 1) * 16;
+    let e = gpu.check_limits(side, 1).unwrap_err();
+    assert!(e.to_string().contains("too large"), "{e}");
+    let huge = gpu.check_limits(1 << 17, 1 << 17).unwrap_err();
+    assert!(huge.to_string().contains("max_"), "{huge}");
+    assert!(gpu.frame(0, 5, &FieldParams::default()).is_err());
+    // And the work still goes on afterwards.
+    let lum = vec![0.5f32; 64];
+    assert!(gpu
+        .compute(&lum, 8, 8, &FieldParams::default(), None, None)
+        .is_ok());
+}
