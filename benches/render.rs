@@ -1,3 +1,4 @@
+#![allow(missing_docs)] // criterion_group! generates undocumented items
 //! Styling and writing speed: 5,000 strokes to SVG and to PDF (goal ≤ 30 ms
 //! each), the camera drawing to a 2048² textured PNG (goal ≤ 300 ms), and
 //! pen planning. Also prints the pen-up ratio of the astronaut at 512² when

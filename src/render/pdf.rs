@@ -198,14 +198,12 @@ pub fn write(
             .begin_marked_content_with_properties(Name(b"OC"))
             .properties_named(Name(format!("oc{i}").as_bytes()));
         match *label {
-            "source" => {
-                if source.is_some() {
-                    let (w, h) = (drawing.width as f32, drawing.height as f32);
-                    content.save_state();
-                    content.transform([w, 0.0, 0.0, -h, 0.0, h]);
-                    content.x_object(Name(b"src"));
-                    content.restore_state();
-                }
+            "source" if source.is_some() => {
+                let (w, h) = (drawing.width as f32, drawing.height as f32);
+                content.save_state();
+                content.transform([w, 0.0, 0.0, -h, 0.0, h]);
+                content.x_object(Name(b"src"));
+                content.restore_state();
             }
             "lines" | "hidden" => {
                 let visible = *label == "lines";
@@ -231,16 +229,19 @@ pub fn write(
         content.end_marked_content();
     }
     let raw = content.finish();
-    let compressed = miniz_oxide::deflate::compress_to_vec_zlib(&raw, 1);
+    let streams = compress_chunks(&raw);
 
     let mut pdf = Pdf::new();
     let catalog_id = Ref::new(1);
     let pages_id = Ref::new(2);
     let page_id = Ref::new(3);
-    let content_id = Ref::new(4);
     let info_id = Ref::new(5);
     let image_id = Ref::new(6);
-    let first_ocg = 7;
+    let first_content = 7;
+    let content_ids: Vec<Ref> = (0..streams.len())
+        .map(|i| Ref::new(first_content + i as i32))
+        .collect();
+    let first_ocg = first_content + streams.len() as i32;
     let ocg = |i: usize| Ref::new(first_ocg + i as i32);
     let first_gs = first_ocg + layer_list.len() as i32;
     let gs_ids: Vec<(u8, Ref)> = alphas
@@ -277,7 +278,9 @@ pub fn write(
         let mut page = pdf.page(page_id);
         page.media_box(Rect::new(0.0, 0.0, pw, ph))
             .parent(pages_id)
-            .contents(content_id);
+            .insert(Name(b"Contents"))
+            .array()
+            .items(content_ids.iter().copied());
         let mut res = page.resources();
         {
             let mut g = res.ext_g_states();
@@ -295,8 +298,9 @@ pub fn write(
             res.x_objects().pair(Name(b"src"), image_id);
         }
     }
-    pdf.stream(content_id, &compressed)
-        .filter(Filter::FlateDecode);
+    for (id, data) in content_ids.iter().zip(&streams) {
+        pdf.stream(*id, data).filter(Filter::FlateDecode);
+    }
     pdf.document_info(info_id)
         .producer(TextStr(concat!("fewlines ", env!("CARGO_PKG_VERSION"))))
         .title(TextStr(&drawing.provenance.source));
@@ -319,6 +323,33 @@ pub fn write(
             .stroking_alpha(alpha);
     }
     Ok(pdf.finish())
+}
+
+/// Bytes of content per compressed stream.
+const CHUNK: usize = 1 << 18;
+
+/// The content stream cut at line ends into pieces of about [`CHUNK`] bytes,
+/// each compressed on its own (in parallel). A page's `/Contents` array is
+/// read as the pieces' concatenation, and pdf-writer ends every operator
+/// with a newline, so no operator is split.
+fn compress_chunks(raw: &[u8]) -> Vec<Vec<u8>> {
+    let mut pieces = Vec::new();
+    let mut start = 0;
+    while start < raw.len() {
+        let mut end = (start + CHUNK).min(raw.len());
+        while end < raw.len() && raw[end - 1] != b'\n' {
+            end += 1;
+        }
+        pieces.push(&raw[start..end]);
+        start = end;
+    }
+    if pieces.is_empty() {
+        pieces.push(raw);
+    }
+    pieces
+        .par_iter()
+        .map(|p| miniz_oxide::deflate::compress_to_vec_zlib(p, 1))
+        .collect()
 }
 
 /// The filled outlines of the visible (or hidden) marks, kind by kind as in the SVG.

@@ -141,7 +141,13 @@ fn triangle(layer: &Layer, tri: &[u32], clip: &Clip, acc: &mut [f32]) {
         return;
     };
     let area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    if area.abs() < 1e-6 {
+    // NaN is refused too: it would otherwise fill the bounding box.
+    if area.is_nan()
+        || area.abs() < 1e-6
+        || [a, b, c]
+            .iter()
+            .any(|v| !(v.x.is_finite() && v.y.is_finite()))
+    {
         return;
     }
     let sign = area.signum();
@@ -184,7 +190,7 @@ fn triangle(layer: &Layer, tri: &[u32], clip: &Clip, acc: &mut [f32]) {
                     break;
                 }
             }
-            if cov <= 0.0 {
+            if cov.is_nan() || cov <= 0.0 {
                 continue;
             }
             if let Some(t) = tex {

@@ -223,37 +223,58 @@ pub fn mark_outline(m: &Mark) -> BezPath {
     out
 }
 
+/// Cells per side of the SVG grain tile.
+const GRAIN_CELLS: usize = 32;
+
 /// Writes `<defs id="fewlines-defs">` with the paper-grain mask when the
-/// style has a grain strong enough to show; true when it did.
+/// style has a grain strong enough to show; true when it did. The mask is a
+/// page-space pattern of grey squares sampled from the same grain texture
+/// the PNG uses, each keeping 1 − strength·(1 − grain) of the strokes. Plain
+/// vector squares: an embedded raster image or an `feTurbulence` filter in
+/// a mask is not drawn by every renderer (resvg without raster images,
+/// Inkscape 1.2 with filters in masks).
 fn grain_defs(s: &mut String, drawing: &Drawing, style: &Style) -> bool {
     let strength = style.spec.texture.grain_strength;
     let Some(grain) = style.grain.as_deref().filter(|_| strength >= SVG_GRAIN_MIN) else {
         return false;
     };
-    // The mask's luminance keeps 1 − strength·(1 − grain) of each stroke,
-    // as the PNG renderer does.
-    let texels: Vec<u8> = grain
-        .data
-        .iter()
-        .map(|&g| {
-            let keep = 1.0 - strength * (1.0 - f64::from(g) / 255.0);
-            (keep * 255.0).round() as u8
-        })
-        .collect();
-    let png = crate::style::texture::to_png(&crate::style::Texture {
-        data: texels,
-        ..grain.clone()
-    });
-    let data = base64::engine::general_purpose::STANDARD.encode(png);
-    let tile = num(style.spec.texture.grain_scale);
+    let tile = style.spec.texture.grain_scale;
+    let cell = tile / GRAIN_CELLS as f64;
     let (w, h) = (drawing.width, drawing.height);
     let _ = writeln!(
         s,
         "<defs id=\"fewlines-defs\">\n<pattern id=\"fewlines-grain-tile\" patternUnits=\"userSpaceOnUse\" \
-         x=\"0\" y=\"0\" width=\"{tile}\" height=\"{tile}\">\n<image width=\"{tile}\" height=\"{tile}\" \
-         preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,{data}\"/>\n</pattern>\n\
-         <mask id=\"fewlines-grain\" maskUnits=\"userSpaceOnUse\" x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\">\n\
-         <rect x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" fill=\"url(#fewlines-grain-tile)\"/>\n</mask>\n</defs>"
+         x=\"0\" y=\"0\" width=\"{t}\" height=\"{t}\">\n<rect width=\"{t}\" height=\"{t}\" fill=\"#ffffff\"/>",
+        t = num(tile)
+    );
+    let step = |n: u32| n as f32 / GRAIN_CELLS as f32;
+    for j in 0..GRAIN_CELLS {
+        for i in 0..GRAIN_CELLS {
+            let g = grain.sample(
+                (i as f32 + 0.5) * step(grain.width),
+                (j as f32 + 0.5) * step(grain.height),
+            );
+            let keep = 1.0 - strength * (1.0 - f64::from(g));
+            let v = (keep * 255.0).round() as u8;
+            if v == 255 {
+                continue;
+            }
+            // Squares overlap their neighbours a little so no seam shows.
+            let _ = writeln!(
+                s,
+                "<rect x=\"{}\" y=\"{}\" width=\"{c}\" height=\"{c}\" fill=\"{}\"/>",
+                num(i as f64 * cell),
+                num(j as f64 * cell),
+                hex([v; 3]),
+                c = num(cell + 0.25)
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "</pattern>\n<mask id=\"fewlines-grain\" maskUnits=\"userSpaceOnUse\" x=\"0\" y=\"0\" \
+         width=\"{w}\" height=\"{h}\">\n<rect x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" \
+         fill=\"url(#fewlines-grain-tile)\"/>\n</mask>\n</defs>"
     );
     true
 }
@@ -324,46 +345,78 @@ pub fn path_data(path: &BezPath) -> String {
         if !d.is_empty() {
             d.push(' ');
         }
-        match el {
-            PathEl::MoveTo(p) => {
-                let _ = write!(d, "M{} {}", num(p.x), num(p.y));
-            }
-            PathEl::LineTo(p) => {
-                let _ = write!(d, "L{} {}", num(p.x), num(p.y));
-            }
+        let (op, pts): (char, &[kurbo::Point]) = match el {
+            PathEl::MoveTo(p) => ('M', std::slice::from_ref(p)),
+            PathEl::LineTo(p) => ('L', std::slice::from_ref(p)),
             PathEl::QuadTo(a, p) => {
-                let _ = write!(d, "Q{} {} {} {}", num(a.x), num(a.y), num(p.x), num(p.y));
+                d.push('Q');
+                push_num(&mut d, a.x);
+                d.push(' ');
+                push_num(&mut d, a.y);
+                d.push(' ');
+                push_num(&mut d, p.x);
+                d.push(' ');
+                push_num(&mut d, p.y);
+                continue;
             }
             PathEl::CurveTo(a, b, p) => {
-                let _ = write!(
-                    d,
-                    "C{} {} {} {} {} {}",
-                    num(a.x),
-                    num(a.y),
-                    num(b.x),
-                    num(b.y),
-                    num(p.x),
-                    num(p.y)
-                );
+                d.push('C');
+                for (i, q) in [a, b, p].into_iter().enumerate() {
+                    if i > 0 {
+                        d.push(' ');
+                    }
+                    push_num(&mut d, q.x);
+                    d.push(' ');
+                    push_num(&mut d, q.y);
+                }
+                continue;
             }
-            PathEl::ClosePath => d.push('Z'),
-        }
+            PathEl::ClosePath => {
+                d.push('Z');
+                continue;
+            }
+        };
+        d.push(op);
+        push_num(&mut d, pts[0].x);
+        d.push(' ');
+        push_num(&mut d, pts[0].y);
     }
     d
 }
 
 /// A number with at most three decimals and no trailing zeros.
 pub fn num(v: f64) -> String {
-    let r = (v * 1000.0).round() / 1000.0;
-    let r = if r == 0.0 { 0.0 } else { r };
-    let mut t = format!("{r:.3}");
-    while t.ends_with('0') {
-        t.pop();
+    let mut s = String::new();
+    push_num(&mut s, v);
+    s
+}
+
+/// Appends `v` as [`num`] writes it, without allocating.
+pub fn push_num(out: &mut String, v: f64) {
+    let r = (v * 1000.0).round();
+    if !r.is_finite() || r.abs() >= 9.0e15 {
+        let _ = write!(out, "{}", if v.is_finite() { v } else { 0.0 });
+        return;
     }
-    if t.ends_with('.') {
-        t.pop();
+    let m = r as i64;
+    if m == 0 {
+        out.push('0');
+        return;
     }
-    t
+    if m < 0 {
+        out.push('-');
+    }
+    let a = m.unsigned_abs();
+    let _ = write!(out, "{}", a / 1000);
+    let mut frac = a % 1000;
+    if frac != 0 {
+        let mut digits = 3;
+        while frac % 10 == 0 {
+            frac /= 10;
+            digits -= 1;
+        }
+        let _ = write!(out, ".{frac:0digits$}");
+    }
 }
 
 /// Escapes text for XML character data and attribute values.
@@ -427,6 +480,9 @@ mod tests {
         assert_eq!(num(-0.0001), "0");
         assert_eq!(num(2.12345), "2.123");
         assert_eq!(num(0.5), "0.5");
+        assert_eq!(num(-2.05), "-2.05");
+        assert_eq!(num(10.0005), "10.001");
+        assert_eq!(num(-0.0204), "-0.02");
     }
 
     #[test]

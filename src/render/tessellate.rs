@@ -112,7 +112,14 @@ fn piece_path(mark: &Mark, piece: &kurbo::BezPath, scale: f64) -> Option<Path> {
         (mark.brush.taper * total).min(mark.brush.max_taper_widths * mark.width)
     };
     let mut b = Path::builder_with_attributes(1);
+    let mut last: Option<kurbo::Point> = None;
+    let mut begun = false;
     for (i, ((p, u), s)) in pts.iter().zip(&along).enumerate() {
+        // Repeated points give lyon no direction: skip them (but keep the end).
+        if last.is_some_and(|q| q.distance(*p) * scale < 1e-3) && i + 1 < pts.len() {
+            continue;
+        }
+        last = Some(*p);
         let mut w = mark.width * scale;
         if solid {
             w *= profile_at(&mark.profile, *u);
@@ -122,9 +129,11 @@ fn piece_path(mark: &Mark, piece: &kurbo::BezPath, scale: f64) -> Option<Path> {
             w *= 1.0 - (1.0 - x) * (1.0 - x);
         }
         let at = point((p.x * scale) as f32, (p.y * scale) as f32);
-        let w = [w.max(0.0) as f32];
-        if i == 0 {
+        // A hair of width at the tips: lyon's offsets need a direction.
+        let w = [w.max(0.05) as f32];
+        if !begun {
             b.begin(at, &w);
+            begun = true;
         } else {
             b.line_to(at, &w);
         }
