@@ -44,7 +44,7 @@ fn fixtures() -> Vec<PathBuf> {
     v
 }
 
-fn luminance(path: &PathBuf) -> (Vec<f32>, usize, usize) {
+fn luminance(path: &std::path::Path) -> (Vec<f32>, usize, usize) {
     let img = load::load_image(path, &ImageLimits::default())
         .unwrap()
         .image;

@@ -34,6 +34,7 @@ pub enum Command {
 /// Parses the arguments, runs the command and returns the exit code:
 /// 0 on success, 1 on a failure while working, 2 on bad usage or input.
 pub fn main() -> ExitCode {
+    quiet_headless_vulkan();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -53,6 +54,21 @@ pub fn main() -> ExitCode {
             eprintln!("fewlines: {}", one_line(&e));
             ExitCode::from(exit_code(&e))
         }
+    }
+}
+
+/// Mesa's lavapipe opens a Wayland connection while it enumerates, and
+/// libwayland prints "error: XDG_RUNTIME_DIR is invalid or not set" to
+/// stderr twice when that variable is unset (a headless machine, CI). With
+/// it set to a directory that holds no socket the connection fails quietly,
+/// which is all a compute-only process wants. Done first thing in `main`,
+/// while the process has one thread, and only where it is unset.
+fn quiet_headless_vulkan() {
+    #[cfg(all(feature = "gpu", target_os = "linux"))]
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none()
+        && std::env::var_os("WAYLAND_DISPLAY").is_none()
+    {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
     }
 }
 

@@ -180,12 +180,8 @@ impl Gpu {
         if largest > l.max_buffer_size {
             return Err(too("max_buffer_size", largest, l.max_buffer_size));
         }
-        if largest > u64::from(max_binding) {
-            return Err(too(
-                "max_storage_buffer_binding_size",
-                largest,
-                u64::from(max_binding),
-            ));
+        if largest > max_binding {
+            return Err(too("max_storage_buffer_binding_size", largest, max_binding));
         }
         let groups = (width.max(height) as u64).div_ceil(u64::from(TILE));
         let max_groups = u64::from(l.max_compute_workgroups_per_dimension);
