@@ -310,6 +310,30 @@ fn guidance_on_the_gpu_equals_guidance_on_the_cpu() {
 }
 
 #[test]
+fn a_frame_dispatched_again_gives_the_same_bits() {
+    let Some(gpu) = gpu() else { return };
+    let (lum, w, h) = luminance(
+        &fixtures()
+            .into_iter()
+            .find(|p| p.ends_with("text.png"))
+            .unwrap(),
+    );
+    let params = FieldParams::default();
+    let mut frame = gpu.frame(w, h, &params).unwrap();
+    gpu.upload(&mut frame, &lum, None, 0.0).unwrap();
+    gpu.dispatch(&frame, true).unwrap();
+    let first = gpu.read(&frame, true).unwrap();
+    gpu.dispatch(&frame, true).unwrap();
+    let second = gpu.read(&frame, true).unwrap();
+    // Integer accumulation: the same bits, whatever order the atomics ran in.
+    assert_eq!(first.fields.likelihood, second.fields.likelihood);
+    assert_eq!(
+        first.ridges.unwrap().is_ridge,
+        second.ridges.unwrap().is_ridge
+    );
+}
+
+#[test]
 fn images_over_the_limits_are_errors_not_panics() {
     let Some(gpu) = gpu() else { return };
     let side = (gpu.limits().max_compute_workgroups_per_dimension as usize + 1) * 16;

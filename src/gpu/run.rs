@@ -123,6 +123,8 @@ pub struct Frame {
     likelihood: Buffer,
     blur: Buffer,
     scale: Buffer,
+    /// The ridge flags.
+    is_ridge: Buffer,
     /// The raw gradient, reused for the ridge normals.
     raw: Buffer,
     /// The gradient norms, reused for the ridge offsets.
@@ -240,7 +242,8 @@ impl Gpu {
         });
         let dst = BufferUsages::COPY_DST;
         let src = BufferUsages::COPY_SRC;
-        let lum = storage(d, "lum", n * 4, dst | src);
+        let lum = storage(d, "lum", n * 4, dst);
+        let is_ridge = storage(d, "is_ridge", n * 4, src);
         let raw = storage(d, "raw", n * 8, src);
         let norm = storage(d, "norm", n * 4, src);
         let dir = storage(d, "dir", n * 8, src);
@@ -324,12 +327,18 @@ impl Gpu {
                     (4, &scale),
                 ],
             ),
-            // The ridge test writes is_ridge over lum, normals over raw and
-            // offsets over norm: none is needed again in the frame.
+            // The ridge test writes its normals over raw and its offsets
+            // over norm, which the next dispatch's first pass rewrites.
             bind(
                 d,
                 &p.ridges,
-                &[(0, u), (1, &likelihood), (2, &lum), (3, &raw), (4, &norm)],
+                &[
+                    (0, u),
+                    (1, &likelihood),
+                    (2, &is_ridge),
+                    (3, &raw),
+                    (4, &norm),
+                ],
             ),
         ];
         let reduction = |values: &Buffer, slot: u32| {
@@ -363,6 +372,7 @@ impl Gpu {
             params,
             field_params: *fp,
             lum,
+            is_ridge,
             dir,
             mag,
             e_small,
@@ -481,7 +491,7 @@ impl Gpu {
         ];
         if ridges {
             sources.extend([
-                (&frame.lum, n * 4),
+                (&frame.is_ridge, n * 4),
                 (&frame.raw, n * 8),
                 (&frame.norm, n * 4),
             ]);
