@@ -87,13 +87,26 @@ fn benches(c: &mut Criterion) {
         group.bench_function("gpu upload", |b| {
             b.iter(|| gpu.upload(&mut f, &lum, None, 0.0).unwrap())
         });
-        group.bench_function("gpu dispatch", |b| {
-            b.iter(|| gpu.dispatch(&f, true).unwrap())
-        });
+        gpu.upload(&mut f, &lum, None, 0.0).unwrap();
+        if fewlines::gpu::is_software(gpu.info()) && side > 512 {
+            // A software adapter needs seconds to minutes a dispatch here;
+            // criterion's 11 runs at least would take most of an hour, so
+            // one run is timed and printed instead.
+            let t = Instant::now();
+            gpu.dispatch(&f, true).unwrap();
+            println!(
+                "fields-{side}/gpu dispatch: one run {:.3} s (software adapter)",
+                t.elapsed().as_secs_f64()
+            );
+        } else {
+            group.bench_function("gpu dispatch", |b| {
+                b.iter(|| gpu.dispatch(&f, true).unwrap())
+            });
+            group.bench_function("gpu total (warm)", |b| {
+                b.iter(|| gpu.compute(&lum, s, s, &params, None, Some(0.0)).unwrap())
+            });
+        }
         group.bench_function("gpu readback", |b| b.iter(|| gpu.read(&f, true).unwrap()));
-        group.bench_function("gpu total (warm)", |b| {
-            b.iter(|| gpu.compute(&lum, s, s, &params, None, Some(0.0)).unwrap())
-        });
         if side == 512 {
             // A guided re-run with everything warm, as in `guide --watch`:
             // the guidance field on the CPU, then upload, passes, readback.
