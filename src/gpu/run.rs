@@ -133,6 +133,8 @@ pub struct Frame {
     guide_normal: Buffer,
     groups: [BindGroup; 7],
     uniform: Buffer,
+    /// Mapped-readable copies of what `read` reads back, in its order.
+    staging: Vec<Buffer>,
     _offsets: Buffer,
     _partials: Buffer,
     reduce_norm: Reduction,
@@ -359,6 +361,19 @@ impl Gpu {
                 _uniform: ub,
             }
         };
+        // Readback copies, made once: dir, mag, E_d, E_b, L, b, f, then the
+        // ridge flags, normals and offsets.
+        let staging = [8, 4, 4, 4, 4, 4, 4, 4, 8, 4]
+            .iter()
+            .map(|&bytes| {
+                d.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("staging"),
+                    size: (n * bytes).max(16),
+                    usage: BufferUsages::MAP_READ | BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                })
+            })
+            .collect();
         let reduce_norm = reduction(&norm, SLOT_NORM);
         let reduce_mag = reduction(&mag, SLOT_MAG);
         let reduce_fields = [
@@ -391,6 +406,7 @@ impl Gpu {
             reduce_fields,
             guided: false,
             uniform,
+            staging,
             _offsets: offsets,
             _partials: partials,
         };
@@ -499,41 +515,47 @@ impl Gpu {
         let mut enc = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-        let staging: Vec<Buffer> = sources
-            .iter()
-            .map(|&(b, size)| {
-                let s = self.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("staging"),
-                    size,
-                    usage: BufferUsages::MAP_READ | BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
-                enc.copy_buffer_to_buffer(b, 0, &s, 0, size);
-                s
-            })
-            .collect();
+        let staging = &frame.staging[..sources.len()];
+        for (&(b, size), s) in sources.iter().zip(staging) {
+            enc.copy_buffer_to_buffer(b, 0, s, 0, size);
+        }
         self.queue.submit([enc.finish()]);
         let (tx, rx) = std::sync::mpsc::channel();
-        for (k, s) in staging.iter().enumerate() {
+        for (k, (s, &(_, size))) in staging.iter().zip(&sources).enumerate() {
             let tx = tx.clone();
-            s.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-                let _ = tx.send((k, r));
+            s.slice(..size).map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send((k, r.is_ok()));
             });
         }
         drop(tx);
-        self.wait()?;
-        for (_, r) in rx.iter() {
-            r.map_err(|e| GpuError::new(format!("{}: reading back: {e}", self.info.name)))?;
+        let waited = self.wait();
+        let mut mapped = vec![false; staging.len()];
+        for (k, ok) in rx.try_iter() {
+            mapped[k] = ok;
         }
+        // Copy out what mapped, and unmap it all, so that the frame's next
+        // read finds its staging buffers free whatever happened here.
         let mut data: Vec<Vec<u8>> = Vec::with_capacity(staging.len());
-        for s in &staging {
-            let v = s
-                .slice(..)
-                .get_mapped_range()
-                .map_err(|e| GpuError::new(format!("{}: reading back: {e}", self.info.name)))?
-                .to_vec();
-            s.unmap();
-            data.push(v);
+        for ((s, &(_, size)), &ok) in staging.iter().zip(&sources).zip(&mapped) {
+            if ok {
+                data.push(match s.slice(..size).get_mapped_range() {
+                    Ok(view) => view.to_vec(),
+                    Err(_) => Vec::new(),
+                });
+                s.unmap();
+            }
+        }
+        waited?;
+        if data.len() != sources.len()
+            || data
+                .iter()
+                .zip(&sources)
+                .any(|(d, s)| d.len() as u64 != s.1)
+        {
+            return Err(GpuError::new(format!(
+                "{}: reading back: a staging buffer did not map",
+                self.info.name
+            )));
         }
         let f32s = |bytes: Vec<u8>| -> Vec<f32> { bytemuck::pod_collect_to_vec(&bytes) };
         let pairs = |bytes: Vec<u8>| -> Vec<[f32; 2]> { bytemuck::pod_collect_to_vec(&bytes) };
