@@ -82,6 +82,13 @@ fn bench(c: &mut Criterion) {
     let d = synthetic(5000);
     for style in ["ink", "pastel", "technical"] {
         let o = preset(style);
+        let (svg, _) = encode(&d, Format::Svg, &o).unwrap();
+        let (pdf, _) = encode(&d, Format::Pdf, &o).unwrap();
+        println!(
+            "5000 strokes {style}: SVG {} kB, PDF {} kB",
+            svg.len() / 1000,
+            pdf.len() / 1000
+        );
         c.bench_function(&format!("svg 5000 strokes {style}"), |b| {
             b.iter(|| encode(black_box(&d), Format::Svg, &o).unwrap())
         });

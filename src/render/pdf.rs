@@ -73,36 +73,55 @@ fn alpha_name(i: u8) -> String {
 
 /// Appends `path` to the content stream.
 fn draw_path(content: &mut Content, path: &BezPath) {
+    let mut current = kurbo::Point::ZERO;
+    let mut subpath_start = kurbo::Point::ZERO;
     for el in path.elements() {
         match *el {
             PathEl::MoveTo(p) => {
-                content.move_to(p.x as f32, p.y as f32);
+                content.move_to(coord(p.x), coord(p.y));
+                (current, subpath_start) = (p, p);
             }
             PathEl::LineTo(p) => {
-                content.line_to(p.x as f32, p.y as f32);
+                content.line_to(coord(p.x), coord(p.y));
+                current = p;
             }
             PathEl::QuadTo(a, p) => {
                 // Raise to a cubic: PDF has no quadratic operator.
-                let q = kurbo::QuadBez::new(a, a, p).raise();
+                let q = kurbo::QuadBez::new(current, a, p).raise();
                 content.cubic_to(
-                    q.p1.x as f32,
-                    q.p1.y as f32,
-                    q.p2.x as f32,
-                    q.p2.y as f32,
-                    p.x as f32,
-                    p.y as f32,
+                    coord(q.p1.x),
+                    coord(q.p1.y),
+                    coord(q.p2.x),
+                    coord(q.p2.y),
+                    coord(p.x),
+                    coord(p.y),
                 );
+                current = p;
             }
             PathEl::CurveTo(a, b, p) => {
                 content.cubic_to(
-                    a.x as f32, a.y as f32, b.x as f32, b.y as f32, p.x as f32, p.y as f32,
+                    coord(a.x),
+                    coord(a.y),
+                    coord(b.x),
+                    coord(b.y),
+                    coord(p.x),
+                    coord(p.y),
                 );
+                current = p;
             }
             PathEl::ClosePath => {
                 content.close_path();
+                current = subpath_start;
             }
         }
     }
+}
+
+/// A canvas coordinate rounded to 1/1000 px, as the SVG writes it, so that
+/// the shortest form pdf-writer prints is short: the content stream is a
+/// third smaller and compresses faster than with every f32 digit.
+fn coord(v: f64) -> f32 {
+    ((v * 1000.0).round() / 1000.0) as f32
 }
 
 /// The layers, in SVG order: (label, default visibility).
@@ -410,5 +429,24 @@ mod tests {
         assert!((k - (1.0 - 26.0 / 255.0)).abs() < 1e-6);
         let [c, _, _, k] = Colours::cmyk([0, 255, 255]);
         assert_eq!((c, k), (1.0, 0.0));
+    }
+
+    #[test]
+    fn quadratics_become_the_equal_cubic_from_the_current_point() {
+        let mut path = BezPath::new();
+        path.move_to((0.0, 0.0));
+        path.quad_to((3.0, 6.0), (6.0, 0.0));
+        let mut content = Content::new();
+        draw_path(&mut content, &path);
+        let text = String::from_utf8(content.finish().to_vec()).unwrap();
+        // The cubic of a quadratic has its controls 2/3 of the way to the
+        // quadratic's control from each end.
+        assert!(text.contains("2 4 4 4 6 0 c"), "{text}");
+    }
+
+    #[test]
+    fn coordinates_keep_three_decimals() {
+        assert_eq!(coord(1.23456), 1.235);
+        assert_eq!(coord(-0.0004), 0.0);
     }
 }

@@ -172,6 +172,11 @@ pub fn write(
          style=\"display:none\">\n",
     );
     let colour = hex(style.colour);
+    let centre_data: Vec<String> = drawing
+        .strokes
+        .par_iter()
+        .map(|st| path_data(&st.curve))
+        .collect();
     for kind in LineKind::ALL {
         let members: Vec<usize> = (0..drawing.strokes.len())
             .filter(|&k| drawing.strokes[k].kind == kind)
@@ -191,7 +196,7 @@ pub fn write(
                 "<path id=\"{}-c\" d=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" \
                  stroke-opacity=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
                 ids[k],
-                path_data(&st.curve),
+                centre_data[k],
                 num(st.width),
                 num(st.opacity)
             );
@@ -391,7 +396,8 @@ pub fn num(v: f64) -> String {
     s
 }
 
-/// Appends `v` as [`num`] writes it, without allocating.
+/// Appends `v` as [`num`] writes it, without allocating or going through
+/// `core::fmt` (number formatting was a fifth of the SVG writer's time).
 pub fn push_num(out: &mut String, v: f64) {
     let r = (v * 1000.0).round();
     if !r.is_finite() || r.abs() >= 9.0e15 {
@@ -407,7 +413,7 @@ pub fn push_num(out: &mut String, v: f64) {
         out.push('-');
     }
     let a = m.unsigned_abs();
-    let _ = write!(out, "{}", a / 1000);
+    push_digits(out, a / 1000);
     let mut frac = a % 1000;
     if frac != 0 {
         let mut digits = 3;
@@ -415,8 +421,29 @@ pub fn push_num(out: &mut String, v: f64) {
             frac /= 10;
             digits -= 1;
         }
-        let _ = write!(out, ".{frac:0digits$}");
+        out.push('.');
+        let mut buf = [b'0'; 3];
+        for slot in buf[..digits].iter_mut().rev() {
+            *slot = b'0' + (frac % 10) as u8;
+            frac /= 10;
+        }
+        buf[..digits].iter().for_each(|&b| out.push(char::from(b)));
     }
+}
+
+/// Appends the decimal digits of `n`.
+fn push_digits(out: &mut String, mut n: u64) {
+    let mut buf = [0u8; 20];
+    let mut at = buf.len();
+    loop {
+        at -= 1;
+        buf[at] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    buf[at..].iter().for_each(|&b| out.push(char::from(b)));
 }
 
 /// Escapes text for XML character data and attribute values.
@@ -483,6 +510,29 @@ mod tests {
         assert_eq!(num(-2.05), "-2.05");
         assert_eq!(num(10.0005), "10.001");
         assert_eq!(num(-0.0204), "-0.02");
+    }
+
+    #[test]
+    fn fast_numbers_match_rounded_formatting() {
+        let reference = |v: f64| {
+            let r = (v * 1000.0).round() / 1000.0;
+            let mut t = format!("{:.3}", if r == 0.0 { 0.0 } else { r });
+            while t.ends_with('0') {
+                t.pop();
+            }
+            t.trim_end_matches('.').to_string()
+        };
+        let mut state = 12345u64;
+        for _ in 0..20_000 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 5000.0;
+            assert_eq!(num(v), reference(v), "{v}");
+        }
+        for v in [0.0005, -0.0005, 999.9995, 1e6 + 0.25, -7.0] {
+            assert_eq!(num(v), reference(v), "{v}");
+        }
     }
 
     #[test]

@@ -96,7 +96,7 @@ fn normal_at(c: &CubicBez, t: f64) -> Vec2 {
 }
 
 /// Splits `c` (global parameters t0..t1) until no piece turns by more than
-/// ~10° and the half-width along each piece follows a cubic within
+/// ~15° and the half-width along each piece follows a cubic within
 /// `tolerance`, so that moving its control points along the end normals
 /// offsets it accurately.
 fn gentle_pieces(
@@ -113,7 +113,7 @@ fn gentle_pieces(
     let at = |f: f64| half_width(t0 + f * (t1 - t0));
     let (w0, w1, w2, w3) = (at(0.0), at(1.0 / 3.0), at(2.0 / 3.0), at(1.0));
     let width_error = (at(0.5) - (w0 + 3.0 * w1 + 3.0 * w2 + w3) / 8.0).abs();
-    if depth >= 6 || (turn > 0.985 && width_error < tolerance) {
+    if depth >= 6 || (turn > 0.966 && width_error < tolerance) {
         out.push((c, t0, t1));
         return;
     }
@@ -178,7 +178,9 @@ pub fn outline(
         hw
     };
     let n = centre.cubics.len() as f64;
-    let tolerance = 0.02 * width + 0.01;
+    // A twentieth of the width (plus 1/50 px): below what a reader sees
+    // at the stroke's own scale, and half the nodes of a tenth of that.
+    let tolerance = 0.05 * width + 0.02;
     let mut pieces = Vec::new();
     for (k, c) in centre.cubics.iter().enumerate() {
         let range = (k as f64 / n, (k + 1) as f64 / n);
