@@ -5,7 +5,7 @@
 
 use super::fit::{fit_two, FitScratch, Kernels};
 use super::gradient::Gradient;
-use super::likelihood::{splat, Accumulator};
+use super::likelihood::{splat, Accumulator, SPLAT_LANES};
 use rayon::prelude::*;
 
 /// β of eq. (6), which scales the small fitting errors into [0, 1].
@@ -96,6 +96,7 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
     let margin = (2.0 * hb).ceil() as i32 + 1;
     let bands: Vec<usize> = (0..h.div_ceil(BAND_ROWS)).collect();
     let inv_hb2 = 1.0 / (hb * hb);
+    let stride = w + SPLAT_LANES;
 
     struct Band {
         y0: i32,
@@ -112,13 +113,14 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
             let by1 = (by0 + BAND_ROWS).min(h);
             let y0 = by0 as i32 - margin;
             let rows = (by1 - by0) as i32 + 2 * margin;
-            let mut acc = vec![0.0f32; rows as usize * w];
+            let mut acc = vec![0.0f32; rows as usize * stride];
             let mut e_small = vec![NO_LINE_ERROR; (by1 - by0) * w];
             let mut e_large = vec![NO_LINE_ERROR; (by1 - by0) * w];
             let mut fit_scratch = FitScratch::default();
             let mut accum = Accumulator {
                 values: &mut acc,
                 width: w,
+                stride,
                 y0,
                 rows,
                 image_height: h as i32,
@@ -171,7 +173,7 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
                 continue;
             }
             let dst = &mut likelihood[y as usize * w..(y as usize + 1) * w];
-            let src = &band.acc[r as usize * w..(r as usize + 1) * w];
+            let src = &band.acc[r as usize * stride..r as usize * stride + w];
             for (d, s) in dst.iter_mut().zip(src) {
                 *d += s;
             }

@@ -51,13 +51,20 @@ fn floor_i32(x: f32) -> i32 {
     }
 }
 
+/// Pixels a splat writes at a time: spans are padded to a multiple of this
+/// so the inner loop has no scalar tail (most spans are 3–15 px long).
+pub const SPLAT_LANES: usize = 4;
+
 /// A window of an accumulation buffer: `width` columns (the image's) and the
 /// rows `y0 ..` of the image that it holds.
 pub struct Accumulator<'a> {
-    /// Row-major values.
+    /// Row-major values, `stride` per row.
     pub values: &'a mut [f32],
     /// Image width.
     pub width: usize,
+    /// Values per row: at least `width + SPLAT_LANES − 1`, so that a padded
+    /// span never runs into the next row. The extra columns are scratch.
+    pub stride: usize,
     /// First image row held.
     pub y0: i32,
     /// Number of rows held.
@@ -104,19 +111,29 @@ pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32,
         if x0 > x1 {
             continue;
         }
-        let row = (y - acc.y0) as usize * acc.width;
-        let out = &mut acc.values[row + x0 as usize..=row + x1 as usize];
+        let row = (y - acc.y0) as usize * acc.stride;
+        let len = (x1 - x0 + 1) as usize;
+        let padded = len.div_ceil(SPLAT_LANES) * SPLAT_LANES;
+        let start = row + x0 as usize;
+        let out = &mut acc.values[start..start + padded];
         let (uy, vy) = (dy * ty, dy * ny);
         let dx = x0 as f32 - cx;
         // Every pixel of the span lies inside the ellipse, where φ ≥ 0; one
-        // that rounding puts just outside gets φ = 0.
-        for (k, value) in out.iter_mut().enumerate() {
-            let dxk = dx + k as f32;
-            let u = dxk * tx + uy;
-            let v = dxk * nx + vy;
-            let r2 = u * u * inv_h2 + v * v * inv_s2;
-            let li = phi(r2.sqrt()) * (1.0 - v * v * inv_h2); // eq. (3)
-            *value += weight * li;
+        // that rounding puts just outside gets φ = 0, and so do the padding
+        // pixels past the span's end (r ≥ 1 there): they add exactly 0.
+        for (lane_block, values) in out.chunks_exact_mut(SPLAT_LANES).enumerate() {
+            let base = dx + (lane_block * SPLAT_LANES) as f32;
+            let mut add = [0.0f32; SPLAT_LANES];
+            for (k, a) in add.iter_mut().enumerate() {
+                let dxk = base + k as f32;
+                let u = dxk * tx + uy;
+                let v = dxk * nx + vy;
+                let r2 = u * u * inv_h2 + v * v * inv_s2;
+                *a = weight * phi(r2.sqrt()) * (1.0 - v * v * inv_h2); // eq. (3)
+            }
+            for (value, a) in values.iter_mut().zip(add) {
+                *value += a;
+            }
         }
     }
 }
@@ -144,10 +161,12 @@ mod tests {
     #[test]
     fn splat_is_elongated_along_the_line() {
         let (w, h) = (31usize, 31usize);
-        let mut buf = vec![0.0; w * h];
+        let stride = w + SPLAT_LANES;
+        let mut buf = vec![0.0; stride * h];
         let mut acc = Accumulator {
             values: &mut buf,
             width: w,
+            stride,
             y0: 0,
             rows: h as i32,
             image_height: h as i32,
@@ -160,10 +179,53 @@ mod tests {
             short_radius: 2.0,
         };
         splat(&mut acc, 15, 15, &fit, 7.0, 1.0);
-        let at = |x: usize, y: usize| buf[y * w + x];
+        let at = |x: usize, y: usize| buf[y * stride + x];
         assert!((at(15, 15) - 1.0).abs() < 1e-6);
         assert!(at(15, 20) > 0.0, "reaches 5 px along the line");
         assert_eq!(at(17, 15), 0.0, "stops at the short radius across it");
         assert!(at(15, 18) > at(16, 15));
+    }
+
+    #[test]
+    fn padded_spans_equal_eq_3_everywhere() {
+        let (w, h) = (23usize, 23usize);
+        let stride = w + SPLAT_LANES;
+        for (k, angle) in [0.0f32, 0.4, 1.1, 2.0, 2.9].into_iter().enumerate() {
+            let mut buf = vec![0.0; stride * h];
+            let mut acc = Accumulator {
+                values: &mut buf,
+                width: w,
+                stride,
+                y0: 0,
+                rows: h as i32,
+                image_height: h as i32,
+            };
+            let fit = LineFit {
+                error: 0.1,
+                normal: [angle.cos(), angle.sin()],
+                centre: [0.3 * k as f32 - 0.5, 0.25],
+                short_radius: 1.5 + 0.4 * k as f32,
+            };
+            // Near the right edge, so padding runs past the last column.
+            let (px, py) = (17, 11);
+            splat(&mut acc, px, py, &fit, 7.0, 0.5);
+            for y in 0..h {
+                for x in 0..w {
+                    let (dx, dy) = (
+                        x as f32 - px as f32 - fit.centre[0],
+                        y as f32 - py as f32 - fit.centre[1],
+                    );
+                    let v = dx * fit.normal[0] + dy * fit.normal[1];
+                    let u = -dx * fit.normal[1] + dy * fit.normal[0];
+                    let r = ((u / 7.0).powi(2) + (v / fit.short_radius).powi(2)).sqrt();
+                    let expected = 0.5 * phi(r) * (1.0 - v * v / 49.0);
+                    let got = buf[y * stride + x];
+                    assert!(
+                        (got - expected).abs() < 1e-5,
+                        "{angle} ({x},{y}): {got} vs {expected}"
+                    );
+                }
+            }
+        }
     }
 }
