@@ -2,10 +2,10 @@
 //! with opacity through shared graphics states, and the SVG's layers as
 //! optional content groups (`source` and `centerlines` off by default).
 //!
-//! Written with pdf-writer rather than printpdf: printpdf names graphics
-//! states with random ids (so identical input would not give identical
-//! bytes) and has no optional-content API of its own, while pdf-writer lets
-//! every object, name and number be chosen here.
+//! Written with pdf-writer rather than printpdf: printpdf names its
+//! graphics states, fonts and layers with random strings (so identical input
+//! would not give identical bytes), while pdf-writer lets every object,
+//! name and number be chosen here.
 
 use super::page::{Placement, MM_PER_INCH};
 use super::plot::Plan;
