@@ -194,60 +194,78 @@ pub fn write(
         alphas.insert(alpha_index(st.opacity));
     }
 
-    let outlines: Vec<Vec<BezPath>> = marks
+    // The bytes of every outline (and centre line) are written in parallel;
+    // the layers and state changes between them are stitched in order.
+    let fill_ops: Vec<Vec<Vec<u8>>> = marks
         .par_iter()
         .map(|ms| {
             ms.iter()
                 .map(|m| {
                     if plan.is_some() && drawing.strokes[m.stroke].visible {
-                        BezPath::new()
+                        Vec::new()
                     } else {
-                        mark_outline(m)
+                        ops(|c| {
+                            draw_path(c, &mark_outline(m));
+                            c.fill_nonzero();
+                        })
                     }
                 })
                 .collect()
         })
         .collect();
+    let centre_ops: Vec<Vec<u8>> = drawing
+        .strokes
+        .par_iter()
+        .map(|st| {
+            ops(|c| {
+                c.set_parameters(Name(alpha_name(alpha_index(st.opacity)).as_bytes()));
+                c.set_line_width(st.width as f32);
+                draw_path(c, &st.curve);
+                c.stroke();
+            })
+        })
+        .collect();
 
-    let mut content = Content::new();
-    content.transform([k, 0.0, 0.0, -k, left, ph - top]);
+    let mut raw = ops(|c| {
+        c.transform([k, 0.0, 0.0, -k, left, ph - top]);
+    });
     let source = source_rgb(drawing);
     for (i, (label, _)) in layer_list.iter().enumerate() {
-        content
-            .begin_marked_content_with_properties(Name(b"OC"))
-            .properties_named(Name(format!("oc{i}").as_bytes()));
+        raw.extend(ops(|c| {
+            c.begin_marked_content_with_properties(Name(b"OC"))
+                .properties_named(Name(format!("oc{i}").as_bytes()));
+        }));
         match *label {
             "source" if source.is_some() => {
                 let (w, h) = (drawing.width as f32, drawing.height as f32);
-                content.save_state();
-                content.transform([w, 0.0, 0.0, -h, 0.0, h]);
-                content.x_object(Name(b"src"));
-                content.restore_state();
+                raw.extend(ops(|c| {
+                    c.save_state();
+                    c.transform([w, 0.0, 0.0, -h, 0.0, h]);
+                    c.x_object(Name(b"src"));
+                    c.restore_state();
+                }));
             }
             "lines" | "hidden" => {
                 let visible = *label == "lines";
                 match plan {
-                    Some(plan) if visible => pens(&mut content, plan, colours),
-                    _ => fills(&mut content, drawing, marks, &outlines, visible, colours),
+                    Some(plan) if visible => raw.extend(ops(|c| pens(c, plan, colours))),
+                    _ => fills(&mut raw, drawing, marks, &fill_ops, visible, colours),
                 }
             }
             "centerlines" => {
-                content.set_line_cap(LineCapStyle::RoundCap);
-                content.set_line_join(LineJoinStyle::RoundJoin);
-                let colour = options.style.colour;
-                colours.stroke(&mut content, colour);
-                for st in &drawing.strokes {
-                    content.set_parameters(Name(alpha_name(alpha_index(st.opacity)).as_bytes()));
-                    content.set_line_width(st.width as f32);
-                    draw_path(&mut content, &st.curve);
-                    content.stroke();
-                }
+                raw.extend(ops(|c| {
+                    c.set_line_cap(LineCapStyle::RoundCap);
+                    c.set_line_join(LineJoinStyle::RoundJoin);
+                    colours.stroke(c, options.style.colour);
+                }));
+                centre_ops.iter().for_each(|o| raw.extend_from_slice(o));
             }
             _ => {}
         }
-        content.end_marked_content();
+        raw.extend(ops(|c| {
+            c.end_marked_content();
+        }));
     }
-    let raw = content.finish();
     let streams = compress_chunks(&raw);
 
     let mut pdf = Pdf::new();
@@ -371,12 +389,14 @@ fn compress_chunks(raw: &[u8]) -> Vec<Vec<u8>> {
         .collect()
 }
 
-/// The filled outlines of the visible (or hidden) marks, kind by kind as in the SVG.
+/// The filled outlines of the visible (or hidden) marks, kind by kind as in
+/// the SVG: `fill_ops` holds each mark's path and fill, and the colour and
+/// opacity changes between them are written here.
 fn fills(
-    content: &mut Content,
+    out: &mut Vec<u8>,
     drawing: &Drawing,
     marks: &[Vec<Mark>],
-    outlines: &[Vec<BezPath>],
+    fill_ops: &[Vec<Vec<u8>>],
     visible: bool,
     colours: Colours,
 ) {
@@ -386,20 +406,37 @@ fn fills(
             if st.kind != kind || st.visible != visible {
                 continue;
             }
-            for (m, path) in marks[k].iter().zip(&outlines[k]) {
+            for (m, path) in marks[k].iter().zip(&fill_ops[k]) {
                 let a = alpha_index(m.opacity);
-                if last.map(|l| l.0) != Some(m.colour) {
-                    colours.fill(content, m.colour);
-                }
-                if last.map(|l| l.1) != Some(a) {
-                    content.set_parameters(Name(alpha_name(a).as_bytes()));
+                let colour_changed = last.map(|l| l.0) != Some(m.colour);
+                let alpha_changed = last.map(|l| l.1) != Some(a);
+                if colour_changed || alpha_changed {
+                    out.extend(ops(|c| {
+                        if colour_changed {
+                            colours.fill(c, m.colour);
+                        }
+                        if alpha_changed {
+                            c.set_parameters(Name(alpha_name(a).as_bytes()));
+                        }
+                    }));
                 }
                 last = Some((m.colour, a));
-                draw_path(content, path);
-                content.fill_nonzero();
+                out.extend_from_slice(path);
             }
         }
     }
+}
+
+/// The bytes of the operators that `write` adds to a fresh content stream,
+/// each on its own line (so that pieces concatenate into one stream).
+fn ops(write: impl FnOnce(&mut Content)) -> Vec<u8> {
+    let mut content = Content::with_capacity(256);
+    write(&mut content);
+    let mut bytes = content.finish().into_vec();
+    if !bytes.is_empty() {
+        bytes.push(b'\n');
+    }
+    bytes
 }
 
 /// The pen paths, stroked at each pen's width.
