@@ -144,6 +144,9 @@ fn run_gpu(
     } else {
         AdapterPolicy::HardwareOnly
     };
+    if policy == AdapterPolicy::HardwareOnly && !may_have_hardware_gpu() {
+        return Err(("no GPU device node".into(), true));
+    }
     // wgpu reports its errors through the handler `Gpu::new` installs; this
     // catches a panic inside wgpu or a driver wrapper, the last resort that
     // keeps one from ending the run.
@@ -160,6 +163,32 @@ fn run_gpu(
         }
         Err(_) => Err(("wgpu panicked".to_string(), false)),
     }
+}
+
+/// False when this machine certainly has no hardware GPU, so that `auto`
+/// need not start Vulkan to find out: starting the loader loads every
+/// installed driver (mesa's pull in LLVM), which cost 25–75 ms and 50 MB of a
+/// 512² run here for nothing. On Linux a hardware GPU shows itself as a DRM
+/// render node (`/dev/dri/renderD*`), an NVIDIA device (`/dev/nvidia0`) or
+/// WSL's `/dev/dxg`. When the user names Vulkan drivers explicitly
+/// (`VK_ICD_FILENAMES`, `VK_DRIVER_FILES`) they are asked, whatever the
+/// device nodes say. Elsewhere the loader is always asked.
+#[cfg(feature = "gpu")]
+fn may_have_hardware_gpu() -> bool {
+    if !cfg!(target_os = "linux")
+        || std::env::var_os("VK_ICD_FILENAMES").is_some()
+        || std::env::var_os("VK_DRIVER_FILES").is_some()
+    {
+        return true;
+    }
+    let render_node = std::fs::read_dir("/dev/dri").is_ok_and(|entries| {
+        entries
+            .flatten()
+            .any(|e| e.file_name().to_string_lossy().starts_with("renderD"))
+    });
+    render_node
+        || std::path::Path::new("/dev/nvidia0").exists()
+        || std::path::Path::new("/dev/dxg").exists()
 }
 
 #[cfg(not(feature = "gpu"))]
