@@ -172,7 +172,7 @@ mod tests {
     #[test]
     fn strips_cover_the_stroke_with_texture_coordinates() {
         let m = tessellate(&mark(4.0, 0.0), 2.0);
-        assert!(m.indices.len() >= 6 && m.indices.len() % 3 == 0);
+        assert!(m.indices.len() >= 6 && m.indices.len().is_multiple_of(3));
         let (x0, y0, x1, y1) = m.bounds().unwrap();
         assert!(
             (y0 - 6.0).abs() < 0.1 && (y1 - 14.0).abs() < 0.1,

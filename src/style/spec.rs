@@ -370,7 +370,7 @@ fn check_dash(dash: &[f64]) -> Result<(), String> {
     if dash.is_empty() {
         return Ok(());
     }
-    if dash.len() % 2 != 0 || dash.len() > 16 {
+    if !dash.len().is_multiple_of(2) || dash.len() > 16 {
         return Err("expected an even number (up to 16) of on/off lengths".into());
     }
     if dash.iter().any(|&d| !(d.is_finite() && d > 0.0)) {
