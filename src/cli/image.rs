@@ -4,6 +4,7 @@
 use super::UsageError;
 use anyhow::Result;
 use clap::Args;
+use fewlines::raster::backend::Backend;
 use fewlines::raster::{debug::write_debug_images, draw_image_file, ImageOptions};
 use fewlines::render::{Format, OutputOptions};
 use rayon::prelude::*;
@@ -78,8 +79,8 @@ pub struct PipelineArgs {
     /// Where the gradient, fields and ridges are computed: auto (a hardware
     /// GPU if there is one, else the CPU), gpu (any adapter, software ones
     /// included; an error if none works) or cpu.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "gpu", "cpu"])]
-    pub backend: String,
+    #[arg(long, default_value = "auto", value_name = "auto|gpu|cpu")]
+    pub backend: Backend,
     /// Radius in pixels of the guidance weights around each guidance curve
     /// (§6, eqs. (12)–(13); default h_b).
     #[arg(long, value_name = "PX")]
@@ -138,10 +139,7 @@ impl PipelineArgs {
         o.strokes.keep_details = self.keep_details;
         o.branches = !self.no_branches;
         o.limits.max_pixels = self.max_pixels;
-        o.backend = self
-            .backend
-            .parse()
-            .map_err(|e: String| UsageError(format!("--backend: {e}")))?;
+        o.backend = self.backend;
         Ok(o)
     }
 }

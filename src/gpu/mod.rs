@@ -16,7 +16,8 @@
 pub mod layout;
 mod run;
 
-pub use run::{Frame, GpuOutput};
+pub use crate::raster::backend::GpuOutput;
+pub use run::Frame;
 
 use std::sync::{Arc, Mutex, OnceLock};
 use wgpu::{Adapter, AdapterInfo, DeviceType};
@@ -106,6 +107,12 @@ fn rank(device_type: DeviceType) -> u8 {
 }
 
 fn pick(policy: AdapterPolicy) -> Result<Adapter, GpuError> {
+    if policy == AdapterPolicy::HardwareOnly && !may_have_hardware_gpu() {
+        return Err(GpuError {
+            software_only: true,
+            ..GpuError::new("no hardware GPU device node")
+        });
+    }
     let instance = instance()
         .ok_or_else(|| GpuError::new("no GPU: this build of wgpu has no backend here"))?;
     let mut all = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::VULKAN));
@@ -131,6 +138,32 @@ fn pick(policy: AdapterPolicy) -> Result<Adapter, GpuError> {
             }
         }
     })
+}
+
+/// False when this machine certainly has no hardware GPU, so that
+/// [`AdapterPolicy::HardwareOnly`] (`--backend auto`) need not start Vulkan
+/// to find out: starting the loader loads every installed driver (mesa's
+/// pull in LLVM), which cost 25–75 ms and 50 MB of a 512² run here for
+/// nothing. On Linux a hardware GPU shows itself as a DRM
+/// render node (`/dev/dri/renderD*`), an NVIDIA device (`/dev/nvidia0`) or
+/// WSL's `/dev/dxg`. When the user names Vulkan drivers explicitly
+/// (`VK_ICD_FILENAMES`, `VK_DRIVER_FILES`) they are asked, whatever the
+/// device nodes say. Elsewhere the loader is always asked.
+fn may_have_hardware_gpu() -> bool {
+    if !cfg!(target_os = "linux")
+        || std::env::var_os("VK_ICD_FILENAMES").is_some()
+        || std::env::var_os("VK_DRIVER_FILES").is_some()
+    {
+        return true;
+    }
+    let render_node = std::fs::read_dir("/dev/dri").is_ok_and(|entries| {
+        entries
+            .flatten()
+            .any(|e| e.file_name().to_string_lossy().starts_with("renderD"))
+    });
+    render_node
+        || std::path::Path::new("/dev/nvidia0").exists()
+        || std::path::Path::new("/dev/dxg").exists()
 }
 
 impl Gpu {

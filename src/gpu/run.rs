@@ -2,7 +2,7 @@
 //! readback, each a separate step so that benches can time them apart.
 
 use super::layout::{Params, Reduce};
-use super::{Gpu, GpuError};
+use super::{Gpu, GpuError, GpuOutput};
 use crate::raster::fields::{FieldParams, Fields};
 use crate::raster::fit::Kernels;
 use crate::raster::gradient::Gradient;
@@ -87,17 +87,6 @@ impl Pipelines {
             ridges: pipeline(device, include_str!("../../shaders/ridge.wgsl"), "ridges"),
         }
     }
-}
-
-/// What a frame reads back.
-#[derive(Clone, Debug)]
-pub struct GpuOutput {
-    /// The (possibly guided) gradient.
-    pub gradient: Gradient,
-    /// The normalised fields and the fitting errors.
-    pub fields: Fields,
-    /// The ridges of the likelihood, where asked for.
-    pub ridges: Option<Ridges>,
 }
 
 /// One reduction: its uniform and the bind groups of its two passes.

@@ -118,8 +118,7 @@ pub fn draw_guided_file(
     let text = read::read_text(guide)?;
     let doc = read::parse(guide, &text)?;
     read::check_grid(guide, &doc, w, h)?;
-    let guidance = curves::read_guidance(guide, &doc, w, h)?;
-    let mut guidance = guidance;
+    let mut guidance = curves::read_guidance(guide, &doc, w, h)?;
     let stages = run(&loaded.image, &guidance, radius, opts)?;
     guidance.warnings.extend(stages.backend.warning());
     let mut drawing = raster::drawing_from_stages(&stages, opts);

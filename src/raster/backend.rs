@@ -8,8 +8,10 @@
 //! limits) falls back to the CPU and is noted in the [`BackendReport`]; under
 //! `Gpu` it is an [`Error::Gpu`].
 
-use super::fields::FieldParams;
+use super::fields::{FieldParams, Fields};
+use super::gradient::Gradient;
 use super::guidance::GuidanceField;
+use super::ridge::Ridges;
 use crate::{Error, Result};
 
 /// Where the per-pixel stages run.
@@ -83,27 +85,29 @@ impl BackendReport {
     }
 }
 
-/// The GPU stage's results, where the GPU ran.
-#[cfg(feature = "gpu")]
-pub(crate) type GpuResult = crate::gpu::GpuOutput;
-/// The GPU stage's results (never made without the `gpu` feature).
-#[cfg(not(feature = "gpu"))]
-pub(crate) enum GpuResult {}
+/// What the GPU stage reads back (made only with the `gpu` feature).
+#[derive(Clone, Debug)]
+pub struct GpuOutput {
+    /// The (possibly guided) gradient.
+    pub gradient: Gradient,
+    /// The normalised fields and the fitting errors.
+    pub fields: Fields,
+    /// The ridges of the likelihood, where asked for.
+    pub ridges: Option<Ridges>,
+}
 
 /// Runs the GPU stage if `backend` allows it: `Ok(Some)` with its results,
 /// `Ok(None)` where the CPU must run (with the reason in `report`), or the
-/// error under [`Backend::Gpu`] when `strict`.
-#[allow(clippy::too_many_arguments)]
+/// error under [`Backend::Gpu`].
 pub(crate) fn try_gpu(
     backend: Backend,
-    strict: bool,
     luminance: &[f32],
     (width, height): (usize, usize),
     params: &FieldParams,
     guide: Option<&GuidanceField>,
     ridge_low: Option<f32>,
     report: &mut BackendReport,
-) -> Result<Option<GpuResult>> {
+) -> Result<Option<GpuOutput>> {
     if backend == Backend::Cpu {
         return Ok(None);
     }
@@ -120,7 +124,7 @@ pub(crate) fn try_gpu(
             report.adapter = Some(name);
             Ok(Some(out))
         }
-        Err((message, _)) if backend == Backend::Gpu && strict => Err(Error::Gpu(message)),
+        Err((message, _)) if backend == Backend::Gpu => Err(Error::Gpu(message)),
         Err((message, expected)) => {
             report.fallback = Some(message);
             report.fallback_expected = expected;
@@ -137,16 +141,13 @@ fn run_gpu(
     params: &FieldParams,
     guide: Option<&GuidanceField>,
     ridge_low: Option<f32>,
-) -> std::result::Result<(GpuResult, String), (String, bool)> {
+) -> std::result::Result<(GpuOutput, String), (String, bool)> {
     use crate::gpu::{AdapterPolicy, Gpu};
     let policy = if backend == Backend::Gpu {
         AdapterPolicy::Any
     } else {
         AdapterPolicy::HardwareOnly
     };
-    if policy == AdapterPolicy::HardwareOnly && !may_have_hardware_gpu() {
-        return Err(("no GPU device node".into(), true));
-    }
     // wgpu reports its errors through the handler `Gpu::new` installs; this
     // catches a panic inside wgpu or a driver wrapper, the last resort that
     // keeps one from ending the run.
@@ -165,32 +166,6 @@ fn run_gpu(
     }
 }
 
-/// False when this machine certainly has no hardware GPU, so that `auto`
-/// need not start Vulkan to find out: starting the loader loads every
-/// installed driver (mesa's pull in LLVM), which cost 25–75 ms and 50 MB of a
-/// 512² run here for nothing. On Linux a hardware GPU shows itself as a DRM
-/// render node (`/dev/dri/renderD*`), an NVIDIA device (`/dev/nvidia0`) or
-/// WSL's `/dev/dxg`. When the user names Vulkan drivers explicitly
-/// (`VK_ICD_FILENAMES`, `VK_DRIVER_FILES`) they are asked, whatever the
-/// device nodes say. Elsewhere the loader is always asked.
-#[cfg(feature = "gpu")]
-fn may_have_hardware_gpu() -> bool {
-    if !cfg!(target_os = "linux")
-        || std::env::var_os("VK_ICD_FILENAMES").is_some()
-        || std::env::var_os("VK_DRIVER_FILES").is_some()
-    {
-        return true;
-    }
-    let render_node = std::fs::read_dir("/dev/dri").is_ok_and(|entries| {
-        entries
-            .flatten()
-            .any(|e| e.file_name().to_string_lossy().starts_with("renderD"))
-    });
-    render_node
-        || std::path::Path::new("/dev/nvidia0").exists()
-        || std::path::Path::new("/dev/dxg").exists()
-}
-
 #[cfg(not(feature = "gpu"))]
 fn run_gpu(
     _: Backend,
@@ -199,7 +174,7 @@ fn run_gpu(
     _: &FieldParams,
     _: Option<&GuidanceField>,
     _: Option<f32>,
-) -> std::result::Result<(GpuResult, String), (String, bool)> {
+) -> std::result::Result<(GpuOutput, String), (String, bool)> {
     Err((
         "this fewlines was built without the gpu feature".into(),
         true,

@@ -123,23 +123,9 @@ pub fn run_stages(
     height: usize,
     opts: &ImageOptions,
 ) -> Result<Stages> {
-    stages_on(luminance, width, height, opts, true)
-}
-
-/// [`run_stages`], with a GPU failure under [`Backend::Gpu`] an error when
-/// `strict`, else a fallback to the CPU.
-fn stages_on(
-    luminance: Vec<f32>,
-    width: usize,
-    height: usize,
-    opts: &ImageOptions,
-    strict: bool,
-) -> Result<Stages> {
     let mut report = BackendReport::default();
-    #[allow(clippy::let_unit_value, unused_variables)]
     let gpu = backend::try_gpu(
         opts.backend,
-        strict,
         &luminance,
         (width, height),
         &opts.fields,
@@ -147,7 +133,6 @@ fn stages_on(
         Some(opts.ridge_low),
         &mut report,
     )?;
-    #[cfg(feature = "gpu")]
     if let Some(out) = gpu {
         let ridges = match out.ridges {
             Some(r) => r,
@@ -256,10 +241,8 @@ pub fn run_guided(
 ) -> Result<Stages> {
     let guide = guidance::field(curves, width, height, radius);
     let mut report = BackendReport::default();
-    #[allow(unused_variables)]
     let gpu = backend::try_gpu(
         opts.backend,
-        true,
         &luminance,
         (width, height),
         &opts.fields,
@@ -267,14 +250,8 @@ pub fn run_guided(
         None,
         &mut report,
     )?;
-    #[allow(unused_mut)]
-    let mut computed = None;
-    #[cfg(feature = "gpu")]
-    if let Some(out) = gpu {
-        computed = Some((out.gradient, out.fields));
-    }
-    let (gradient, mut fields) = match computed {
-        Some(done) => done,
+    let (gradient, mut fields) = match gpu {
+        Some(out) => (out.gradient, out.fields),
         None => {
             let mut gradient = gradient::sobel(&luminance, width, height);
             guidance::apply(&mut gradient, &guide);
@@ -319,22 +296,16 @@ pub fn drawing_from_stages(stages: &Stages, opts: &ImageOptions) -> Drawing {
 /// the CPU here even under [`Backend::Gpu`] (see [`run_stages`] for the error).
 pub fn draw_image(image: &DynamicImage, opts: &ImageOptions) -> Drawing {
     let (w, h) = (image.width() as usize, image.height() as usize);
-    let lum = load::luminance(image);
-    let stages = match stages_on(lum, w, h, opts, false) {
-        Ok(stages) => stages,
-        // Not strict: only the CPU path is left, and it cannot fail.
-        Err(_) => {
-            let cpu = ImageOptions {
-                backend: Backend::Cpu,
-                ..*opts
-            };
-            run_from_gradient(
-                load::luminance(image),
-                gradient::sobel(&load::luminance(image), w, h),
-                &cpu,
-            )
-        }
-    };
+    let stages = run_stages(load::luminance(image), w, h, opts).unwrap_or_else(|_| {
+        // Only the GPU can fail, and the CPU path cannot.
+        let cpu = ImageOptions {
+            backend: Backend::Cpu,
+            ..*opts
+        };
+        let lum = load::luminance(image);
+        let gradient = gradient::sobel(&lum, w, h);
+        run_from_gradient(lum, gradient, &cpu)
+    });
     drawing_from_stages(&stages, opts)
 }
 
