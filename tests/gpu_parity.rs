@@ -104,31 +104,17 @@ fn assert_fields_close(name: &str, cpu: &Fields, gpu: &Fields) {
 /// the normal) is decided by less than `tol`, so a rounding difference
 /// within the field tolerance may decide it the other way.
 fn is_tie(l: &[f32], w: usize, h: usize, i: usize, low: f32, tol: f32) -> bool {
-    let at = |x: isize, y: isize| {
-        l[y.clamp(0, h as isize - 1) as usize * w + x.clamp(0, w as isize - 1) as usize]
-    };
-    let sample = |x: f32, y: f32| {
-        let (fx, fy) = (x.floor(), y.floor());
-        let (ax, ay) = (x - fx, y - fy);
-        let (ix, iy) = (fx as isize, fy as isize);
-        let top = at(ix, iy) * (1.0 - ax) + at(ix + 1, iy) * ax;
-        let bottom = at(ix, iy + 1) * (1.0 - ax) + at(ix + 1, iy + 1) * ax;
-        top * (1.0 - ay) + bottom * ay
-    };
+    use fewlines::raster::ridge::{along_normal, hessian_normal, RIDGE_NOISE_FLOOR};
     let v = l[i];
-    if (v - low.max(fewlines::raster::ridge::RIDGE_NOISE_FLOOR)).abs() < tol {
+    if (v - low.max(RIDGE_NOISE_FLOOR)).abs() < tol {
         return true;
     }
-    let (x, y) = ((i % w) as isize, (i / w) as isize);
-    let lxx = at(x + 1, y) - 2.0 * v + at(x - 1, y);
-    let lyy = at(x, y + 1) - 2.0 * v + at(x, y - 1);
-    let lxy = 0.25 * (at(x + 1, y + 1) - at(x + 1, y - 1) - at(x - 1, y + 1) + at(x - 1, y - 1));
-    let (lambda, n) = fewlines::raster::fit::smallest_eigen(lxx, lxy, lyy);
+    let (x, y) = (i % w, i / w);
+    let (lambda, n) = hessian_normal(l, w, h, x, y);
     if lambda.abs() < 4.0 * tol {
         return true;
     }
-    let ahead = sample(x as f32 + n[0], y as f32 + n[1]);
-    let behind = sample(x as f32 - n[0], y as f32 - n[1]);
+    let (ahead, behind) = along_normal(l, w, h, x, y, n);
     (v - ahead).abs() < tol || (v - behind).abs() < tol
 }
 

@@ -30,19 +30,6 @@ pub const RIDGE_NOISE_FLOOR: f32 = 0.02;
 /// the normal (bilinear samples), strictly more on one side, so a crest that
 /// falls between two pixels marks only one of them.
 pub fn find_ridges(l: &[f32], width: usize, height: usize, low: f32) -> Ridges {
-    let at = |x: isize, y: isize| -> f32 {
-        let x = x.clamp(0, width as isize - 1) as usize;
-        let y = y.clamp(0, height as isize - 1) as usize;
-        l[y * width + x]
-    };
-    let sample = |x: f32, y: f32| -> f32 {
-        let (fx, fy) = (x.floor(), y.floor());
-        let (ax, ay) = (x - fx, y - fy);
-        let (ix, iy) = (fx as isize, fy as isize);
-        let top = at(ix, iy) * (1.0 - ax) + at(ix + 1, iy) * ax;
-        let bottom = at(ix, iy + 1) * (1.0 - ax) + at(ix + 1, iy + 1) * ax;
-        top * (1.0 - ay) + bottom * ay
-    };
     let per_pixel: Vec<(bool, [f32; 2], f32)> = (0..width * height)
         .into_par_iter()
         .map(|i| {
@@ -50,19 +37,12 @@ pub fn find_ridges(l: &[f32], width: usize, height: usize, low: f32) -> Ridges {
             if v <= low || v <= RIDGE_NOISE_FLOOR {
                 return (false, [0.0, 0.0], 0.0);
             }
-            let (x, y) = ((i % width) as isize, (i / width) as isize);
-            let lxx = at(x + 1, y) - 2.0 * v + at(x - 1, y);
-            let lyy = at(x, y + 1) - 2.0 * v + at(x, y - 1);
-            let lxy =
-                0.25 * (at(x + 1, y + 1) - at(x + 1, y - 1) - at(x - 1, y + 1) + at(x - 1, y - 1));
-            // Most negative eigenvalue = smallest eigenvalue of the Hessian.
-            let (lambda, n) = super::fit::smallest_eigen(lxx, lxy, lyy);
+            let (x, y) = (i % width, i / width);
+            let (lambda, n) = hessian_normal(l, width, height, x, y);
             if lambda >= 0.0 {
                 return (false, [0.0, 0.0], 0.0);
             }
-            let (xf, yf) = (x as f32, y as f32);
-            let ahead = sample(xf + n[0], yf + n[1]);
-            let behind = sample(xf - n[0], yf - n[1]);
+            let (ahead, behind) = along_normal(l, width, height, x, y, n);
             let is_max = v >= ahead && v >= behind && (v > ahead || v > behind);
             if !is_max {
                 return (false, [0.0, 0.0], 0.0);
@@ -90,6 +70,58 @@ pub fn find_ridges(l: &[f32], width: usize, height: usize, low: f32) -> Ridges {
         ridges.offset.push(o);
     }
     ridges
+}
+
+/// L at pixel (x, y), the border replicated.
+fn at(l: &[f32], width: usize, height: usize, x: isize, y: isize) -> f32 {
+    let x = x.clamp(0, width as isize - 1) as usize;
+    let y = y.clamp(0, height as isize - 1) as usize;
+    l[y * width + x]
+}
+
+/// L sampled bilinearly at (x, y).
+fn sample(l: &[f32], width: usize, height: usize, x: f32, y: f32) -> f32 {
+    let at = |x, y| at(l, width, height, x, y);
+    let (fx, fy) = (x.floor(), y.floor());
+    let (ax, ay) = (x - fx, y - fy);
+    let (ix, iy) = (fx as isize, fy as isize);
+    let top = at(ix, iy) * (1.0 - ax) + at(ix + 1, iy) * ax;
+    let bottom = at(ix, iy + 1) * (1.0 - ax) + at(ix + 1, iy + 1) * ax;
+    top * (1.0 - ay) + bottom * ay
+}
+
+/// L's Hessian at pixel (x, y) by central differences: its smallest (most
+/// negative) eigenvalue and that eigenvector, the direction across a ridge.
+pub fn hessian_normal(
+    l: &[f32],
+    width: usize,
+    height: usize,
+    x: usize,
+    y: usize,
+) -> (f32, [f32; 2]) {
+    let at = |x, y| at(l, width, height, x, y);
+    let (x, y) = (x as isize, y as isize);
+    let v = at(x, y);
+    let lxx = at(x + 1, y) - 2.0 * v + at(x - 1, y);
+    let lyy = at(x, y + 1) - 2.0 * v + at(x, y - 1);
+    let lxy = 0.25 * (at(x + 1, y + 1) - at(x + 1, y - 1) - at(x - 1, y + 1) + at(x - 1, y - 1));
+    super::fit::smallest_eigen(lxx, lxy, lyy)
+}
+
+/// L one pixel ahead of and behind pixel (x, y) along `n` (bilinear samples).
+pub fn along_normal(
+    l: &[f32],
+    width: usize,
+    height: usize,
+    x: usize,
+    y: usize,
+    n: [f32; 2],
+) -> (f32, f32) {
+    let (xf, yf) = (x as f32, y as f32);
+    (
+        sample(l, width, height, xf + n[0], yf + n[1]),
+        sample(l, width, height, xf - n[0], yf - n[1]),
+    )
 }
 
 #[cfg(test)]
