@@ -353,38 +353,19 @@ pub fn path_data(path: &BezPath) -> String {
         let (op, pts): (char, &[kurbo::Point]) = match el {
             PathEl::MoveTo(p) => ('M', std::slice::from_ref(p)),
             PathEl::LineTo(p) => ('L', std::slice::from_ref(p)),
-            PathEl::QuadTo(a, p) => {
-                d.push('Q');
-                push_num(&mut d, a.x);
-                d.push(' ');
-                push_num(&mut d, a.y);
-                d.push(' ');
-                push_num(&mut d, p.x);
-                d.push(' ');
-                push_num(&mut d, p.y);
-                continue;
-            }
-            PathEl::CurveTo(a, b, p) => {
-                d.push('C');
-                for (i, q) in [a, b, p].into_iter().enumerate() {
-                    if i > 0 {
-                        d.push(' ');
-                    }
-                    push_num(&mut d, q.x);
-                    d.push(' ');
-                    push_num(&mut d, q.y);
-                }
-                continue;
-            }
-            PathEl::ClosePath => {
-                d.push('Z');
-                continue;
-            }
+            PathEl::QuadTo(a, p) => ('Q', &[*a, *p]),
+            PathEl::CurveTo(a, b, p) => ('C', &[*a, *b, *p]),
+            PathEl::ClosePath => ('Z', &[]),
         };
         d.push(op);
-        push_num(&mut d, pts[0].x);
-        d.push(' ');
-        push_num(&mut d, pts[0].y);
+        for (i, p) in pts.iter().enumerate() {
+            if i > 0 {
+                d.push(' ');
+            }
+            push_num(&mut d, p.x);
+            d.push(' ');
+            push_num(&mut d, p.y);
+        }
     }
     d
 }
