@@ -24,15 +24,9 @@ fn fewlines(args: &[&str], no_driver: bool) -> Output {
     c.output().expect("run fewlines")
 }
 
-fn backend_in(svg: &Path) -> String {
-    let text = std::fs::read_to_string(svg).unwrap();
-    let key = "backend&quot;:&quot;";
-    let at = text.find(key).expect("provenance names the backend") + key.len();
-    text[at..].split('&').next().unwrap().to_string()
-}
-
-#[test]
-fn auto_without_a_driver_falls_back_to_the_cpu_with_a_warning() {
+/// Draws `disk.png` into a fresh directory with `--backend backend`: the
+/// run, the output path and the directory (kept alive by the caller).
+fn draw_disk(backend: &str, no_driver: bool) -> (Output, PathBuf, tempfile::TempDir) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("disk.svg");
     let input = fixture("disk.png");
@@ -42,10 +36,23 @@ fn auto_without_a_driver_falls_back_to_the_cpu_with_a_warning() {
             "-o",
             out.to_str().unwrap(),
             "--backend",
-            "auto",
+            backend,
         ],
-        true,
+        no_driver,
     );
+    (r, out, dir)
+}
+
+fn backend_in(svg: &Path) -> String {
+    let text = std::fs::read_to_string(svg).unwrap();
+    let key = "backend&quot;:&quot;";
+    let at = text.find(key).expect("provenance names the backend") + key.len();
+    text[at..].split('&').next().unwrap().to_string()
+}
+
+#[test]
+fn auto_without_a_driver_falls_back_to_the_cpu_with_a_warning() {
+    let (r, out, _dir) = draw_disk("auto", true);
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(r.status.success(), "{err}");
     if cfg!(feature = "gpu") {
@@ -61,19 +68,7 @@ fn auto_without_a_driver_falls_back_to_the_cpu_with_a_warning() {
 
 #[test]
 fn gpu_without_a_driver_ends_with_one_line_and_exit_code_2() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("disk.svg");
-    let input = fixture("disk.png");
-    let r = fewlines(
-        &[
-            input.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--backend",
-            "gpu",
-        ],
-        true,
-    );
+    let (r, out, _dir) = draw_disk("gpu", true);
     let err = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(2), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
@@ -84,19 +79,7 @@ fn gpu_without_a_driver_ends_with_one_line_and_exit_code_2() {
 
 #[test]
 fn cpu_is_the_cpu_and_an_unknown_backend_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("disk.svg");
-    let input = fixture("disk.png");
-    let r = fewlines(
-        &[
-            input.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--backend",
-            "cpu",
-        ],
-        true,
-    );
+    let (r, out, _dir) = draw_disk("cpu", true);
     assert!(r.status.success());
     assert!(
         r.stderr.is_empty(),
@@ -104,16 +87,7 @@ fn cpu_is_the_cpu_and_an_unknown_backend_is_refused() {
         String::from_utf8_lossy(&r.stderr)
     );
     assert_eq!(backend_in(&out), "cpu");
-    let bad = fewlines(
-        &[
-            input.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--backend",
-            "cuda",
-        ],
-        false,
-    );
+    let (bad, _, _bad_dir) = draw_disk("cuda", false);
     assert_eq!(bad.status.code(), Some(2));
 }
 
@@ -171,19 +145,7 @@ fn gpu_with_an_adapter_runs_there_quietly_and_records_it() {
 #[cfg(not(feature = "gpu"))]
 #[test]
 fn gpu_in_a_build_without_the_feature_ends_with_exit_code_2() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("disk.svg");
-    let input = fixture("disk.png");
-    let r = fewlines(
-        &[
-            input.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--backend",
-            "gpu",
-        ],
-        false,
-    );
+    let (r, _out, _dir) = draw_disk("gpu", false);
     let err = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(2), "{err}");
     assert!(err.contains("without the gpu feature"), "{err}");

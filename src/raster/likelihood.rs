@@ -158,9 +158,15 @@ mod tests {
         assert!((sum - 1.0).abs() < 1e-6);
     }
 
-    #[test]
-    fn splat_is_elongated_along_the_line() {
-        let (w, h) = (31usize, 31usize);
+    /// The values of one splat of pixel (px, py) into an empty w×h image:
+    /// a closure giving the value at (x, y).
+    fn splat_alone(
+        (w, h): (usize, usize),
+        (px, py): (usize, usize),
+        fit: &LineFit,
+        radius: f32,
+        weight: f32,
+    ) -> impl Fn(usize, usize) -> f32 {
         let stride = w + SPLAT_LANES;
         let mut buf = vec![0.0; stride * h];
         let mut acc = Accumulator {
@@ -171,6 +177,12 @@ mod tests {
             rows: h as i32,
             image_height: h as i32,
         };
+        splat(&mut acc, px, py, fit, radius, weight);
+        move |x, y| buf[y * stride + x]
+    }
+
+    #[test]
+    fn splat_is_elongated_along_the_line() {
         // Normal along x: the line runs vertically through (15, 15).
         let fit = LineFit {
             error: 0.0,
@@ -178,8 +190,7 @@ mod tests {
             centre: [0.0, 0.0],
             short_radius: 2.0,
         };
-        splat(&mut acc, 15, 15, &fit, 7.0, 1.0);
-        let at = |x: usize, y: usize| buf[y * stride + x];
+        let at = splat_alone((31, 31), (15, 15), &fit, 7.0, 1.0);
         assert!((at(15, 15) - 1.0).abs() < 1e-6);
         assert!(at(15, 20) > 0.0, "reaches 5 px along the line");
         assert_eq!(at(17, 15), 0.0, "stops at the short radius across it");
@@ -189,17 +200,7 @@ mod tests {
     #[test]
     fn padded_spans_equal_eq_3_everywhere() {
         let (w, h) = (23usize, 23usize);
-        let stride = w + SPLAT_LANES;
         for (k, angle) in [0.0f32, 0.4, 1.1, 2.0, 2.9].into_iter().enumerate() {
-            let mut buf = vec![0.0; stride * h];
-            let mut acc = Accumulator {
-                values: &mut buf,
-                width: w,
-                stride,
-                y0: 0,
-                rows: h as i32,
-                image_height: h as i32,
-            };
             let fit = LineFit {
                 error: 0.1,
                 normal: [angle.cos(), angle.sin()],
@@ -208,7 +209,7 @@ mod tests {
             };
             // Near the right edge, so padding runs past the last column.
             let (px, py) = (17, 11);
-            splat(&mut acc, px, py, &fit, 7.0, 0.5);
+            let at = splat_alone((w, h), (px, py), &fit, 7.0, 0.5);
             for y in 0..h {
                 for x in 0..w {
                     let (dx, dy) = (
@@ -219,7 +220,7 @@ mod tests {
                     let u = -dx * fit.normal[1] + dy * fit.normal[0];
                     let r = ((u / 7.0).powi(2) + (v / fit.short_radius).powi(2)).sqrt();
                     let expected = 0.5 * phi(r) * (1.0 - v * v / 49.0);
-                    let got = buf[y * stride + x];
+                    let got = at(x, y);
                     assert!(
                         (got - expected).abs() < 1e-5,
                         "{angle} ({x},{y}): {got} vs {expected}"
