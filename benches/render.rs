@@ -49,6 +49,7 @@ fn synthetic(n: usize) -> Drawing {
                     feature_scale: Some(next() as f32),
                     blurriness: Some(next() as f32),
                     curvature: None,
+                    salience: None,
                 },
             }
         })

@@ -56,6 +56,9 @@ pub struct StrokeAttributes {
     pub blurriness: Option<f32>,
     /// Mean curvature measure |w| over the chain (mesh paper §3.3).
     pub curvature: Option<f32>,
+    /// How much an image stroke stands out (its mean likelihood, discounted
+    /// when short); what T_h selects by (`raster::link::salience`).
+    pub salience: Option<f32>,
 }
 
 /// One line of the drawing: a smooth centre curve with a width and opacity.

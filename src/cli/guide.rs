@@ -121,9 +121,18 @@ impl PipelineArgs {
         set!(focus, "focus", pair);
         set!(line_width, "line-width", pair);
         set!(keep_details, "keep-details", flag);
-        if take("no_branches") {
-            if let Some(b) = flag("branches")? {
-                a.no_branches = !b;
+        if take("gradient") {
+            match params.get("gradient") {
+                None | Some(Value::Null) => {}
+                Some(Value::String(v)) => a.gradient = v.parse().map_err(|_| bad("gradient"))?,
+                Some(_) => return Err(bad("gradient")),
+            }
+        }
+        if take("linking") {
+            match params.get("linking") {
+                None | Some(Value::Null) => {}
+                Some(Value::String(v)) => a.linking = v.parse().map_err(|_| bad("linking"))?,
+                Some(_) => return Err(bad("linking")),
             }
         }
         if take("guide_radius") {

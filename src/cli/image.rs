@@ -5,6 +5,8 @@ use super::UsageError;
 use anyhow::Result;
 use clap::Args;
 use fewlines::raster::backend::Backend;
+use fewlines::raster::colour::GradientKind;
+use fewlines::raster::link::Linking;
 use fewlines::raster::{debug::write_debug_images, draw_image_file, ImageOptions};
 use fewlines::render::{Format, OutputOptions};
 use rayon::prelude::*;
@@ -69,10 +71,16 @@ pub struct PipelineArgs {
     /// Draw strokes below f_l at the minimum width instead of omitting them (§5.2).
     #[arg(long)]
     pub keep_details: bool,
-    /// One stroke per cluster, as in the paper (by default what is left of a
-    /// cluster after its main stroke becomes strokes too).
-    #[arg(long)]
-    pub no_branches: bool,
+    /// How ridge pixels become strokes: contour (chains that follow one
+    /// contour each, kept by salience ≥ T_h) or paper (§4.2 as written: one
+    /// stroke per hysteresis cluster).
+    #[arg(long, default_value = "contour", value_name = "contour|paper")]
+    pub linking: Linking,
+    /// What the gradient is taken of: colour (the CIELAB structure tensor,
+    /// which sees edges between colours of like brightness) or luminance
+    /// (the paper's, §4.1).
+    #[arg(long, default_value = "colour", value_name = "colour|luminance")]
+    pub gradient: GradientKind,
     /// Largest image accepted, in pixels.
     #[arg(long, default_value_t = 100_000_000, value_name = "N")]
     pub max_pixels: u64,
@@ -137,7 +145,8 @@ impl PipelineArgs {
         (o.strokes.focus_low, o.strokes.focus_high) = self.focus;
         (o.strokes.min_width, o.strokes.max_width) = self.line_width;
         o.strokes.keep_details = self.keep_details;
-        o.branches = !self.no_branches;
+        o.linking = self.linking;
+        o.gradient = self.gradient;
         o.limits.max_pixels = self.max_pixels;
         o.backend = self.backend;
         Ok(o)

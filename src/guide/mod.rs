@@ -136,5 +136,12 @@ fn run(
     opts: &ImageOptions,
 ) -> Result<Stages> {
     let (w, h) = (image.width() as usize, image.height() as usize);
-    raster::run_guided(load::luminance(image), w, h, &g.curves, radius, opts)
+    raster::run_guided(
+        raster::colour::Planes::of(image, opts.gradient),
+        w,
+        h,
+        &g.curves,
+        radius,
+        opts,
+    )
 }

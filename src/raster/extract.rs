@@ -90,7 +90,10 @@ pub struct Branches<'a> {
     pub min_pixels: usize,
 }
 
-fn main_path(part: &[usize], ridges: &Ridges, scratch: &mut Scratch) -> Option<PixelPath> {
+/// The stroke of one cluster as the paper extracts it (§4.2.2): the
+/// cheapest path between its farthest pair, closed if a second, separate
+/// path joins the pair.
+pub fn main_path(part: &[usize], ridges: &Ridges, scratch: &mut Scratch) -> Option<PixelPath> {
     let w = ridges.width;
     let (a, b) = farthest_pair(part, w);
     scratch.mark(part, 1);

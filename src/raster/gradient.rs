@@ -19,6 +19,12 @@ pub struct Gradient {
 /// Sobel gradient of `lum` (`width`×`height`, row-major), with the border
 /// replicated. A flat image has ĝ = 0 everywhere.
 pub fn sobel(lum: &[f32], width: usize, height: usize) -> Gradient {
+    from_vectors(&sobel_vector(lum, width, height), width, height)
+}
+
+/// The raw Sobel gradient vectors (divided by 8) of one plane, with the
+/// border replicated.
+pub fn sobel_vector(lum: &[f32], width: usize, height: usize) -> Vec<[f32; 2]> {
     assert_eq!(lum.len(), width * height);
     let at = |x: isize, y: isize| {
         let x = x.clamp(0, width as isize - 1) as usize;
@@ -39,7 +45,7 @@ pub fn sobel(lum: &[f32], width: usize, height: usize) -> Gradient {
                 *g = [gx / 8.0, gy / 8.0];
             }
         });
-    from_vectors(&raw, width, height)
+    raw
 }
 
 /// Splits raw gradient vectors into unit directions and magnitudes

@@ -7,6 +7,7 @@
 
 pub mod backend;
 pub mod cluster;
+pub mod colour;
 pub mod corners;
 pub mod cost;
 pub mod debug;
@@ -16,18 +17,21 @@ pub mod fit;
 pub mod gradient;
 pub mod guidance;
 pub mod likelihood;
+pub mod link;
 pub mod load;
+pub mod relative;
 pub mod ridge;
 pub mod strokes;
 
 use crate::{Drawing, Provenance, Result, SourceImage};
 use backend::{Backend, BackendReport};
 use cluster::{Cluster, ClusterParams};
-use extract::{PixelPath, Scratch};
+use colour::{GradientKind, Planes};
+use extract::PixelPath;
 use fields::{FieldParams, Fields};
 use gradient::Gradient;
 use image::DynamicImage;
-use rayon::prelude::*;
+use link::{LinkParams, Linking};
 use ridge::Ridges;
 use std::path::Path;
 use strokes::StrokeParams;
@@ -45,8 +49,10 @@ pub struct ImageOptions {
     pub ridge_low: f32,
     /// Stroke length, detail, focus and width parameters.
     pub strokes: StrokeParams,
-    /// Extract the rest of a cluster after its main stroke (default true).
-    pub branches: bool,
+    /// How ridge pixels are linked into strokes (default contour tracing).
+    pub linking: Linking,
+    /// What the gradient is taken of (default the colour gradient).
+    pub gradient: GradientKind,
     /// Size limits for decoding untrusted files.
     pub limits: ImageLimits,
     /// Where the gradient, fields and ridges are computed (default CPU; the
@@ -61,7 +67,8 @@ impl Default for ImageOptions {
             ridge_high: 0.1,
             ridge_low: 0.0,
             strokes: StrokeParams::default(),
-            branches: true,
+            linking: Linking::Contour,
+            gradient: GradientKind::Colour,
             limits: ImageLimits::default(),
             backend: Backend::Cpu,
         }
@@ -82,8 +89,18 @@ impl ImageOptions {
             "focus": [s.focus_low, s.focus_high],
             "line-width": [s.min_width, s.max_width],
             "keep-details": s.keep_details,
-            "branches": self.branches,
+            "linking": self.linking.name(),
+            "gradient": self.gradient.name(),
         })
+    }
+
+    fn link_params(&self) -> LinkParams {
+        LinkParams {
+            linking: self.linking,
+            high: self.ridge_high,
+            low: self.ridge_low,
+            bridge: self.fields.large_kernel,
+        }
     }
 
     fn cluster_params(&self) -> ClusterParams {
@@ -114,16 +131,23 @@ pub struct Stages {
     pub backend: BackendReport,
 }
 
-/// Runs the pipeline on a luminance image up to the extracted paths, with
-/// the gradient, fields and ridges on `opts.backend`. Fails only where
+/// Runs the pipeline on an image's planes up to the extracted paths, with
+/// the gradient, fields and ridges on `opts.backend` (a colour gradient
+/// where `planes` hold CIELAB, on the CPU). Fails only where
 /// [`Backend::Gpu`] was asked for and the GPU failed ([`crate::Error::Gpu`]).
 pub fn run_stages(
-    luminance: Vec<f32>,
+    planes: impl Into<Planes>,
     width: usize,
     height: usize,
     opts: &ImageOptions,
 ) -> Result<Stages> {
+    let planes = planes.into();
+    let luminance = planes.luminance.clone();
     let mut report = BackendReport::default();
+    if planes.lab.is_some() {
+        let gradient = planes.gradient(width, height);
+        return Ok(run_from_gradient(luminance, gradient, opts));
+    }
     let gpu = backend::try_gpu(
         opts.backend,
         &luminance,
@@ -178,7 +202,7 @@ pub fn run_from_fields(
     )
 }
 
-/// Runs the pipeline from computed ridges (clusters onwards).
+/// Runs the pipeline from computed ridges (linking onwards).
 fn run_from_ridges(
     luminance: Vec<f32>,
     gradient: Gradient,
@@ -187,34 +211,16 @@ fn run_from_ridges(
     opts: &ImageOptions,
     backend: BackendReport,
 ) -> Stages {
-    let (width, height) = (gradient.width, gradient.height);
-    let clusters = cluster::cluster_ridges(&ridges, &fields.likelihood, &opts.cluster_params());
-    let branches = opts.branches.then_some(extract::Branches {
-        likelihood: &fields.likelihood,
-        seed: opts.ridge_high,
-        min_pixels: opts.strokes.min_length.ceil() as usize,
-    });
-    // Clusters are independent: extract them in parallel, a few chunks a
-    // thread, each with its own image-sized scratch buffers. Each cluster's
-    // strokes depend only on the cluster, so the order and the bytes are the
-    // same for any number of threads.
-    let chunk = clusters
-        .len()
-        .div_ceil(2 * rayon::current_num_threads())
-        .max(1);
-    let paths = clusters
-        .par_chunks(chunk)
-        .map(|group| {
-            let mut scratch = Scratch::new(width * height);
-            group
-                .iter()
-                .flat_map(|c| extract::extract_strokes(c, &ridges, branches, &mut scratch))
-                .collect::<Vec<_>>()
-        })
-        .collect::<Vec<_>>()
-        .into_iter()
-        .flatten()
-        .collect();
+    let params = opts.link_params();
+    let (clusters, paths) = match opts.linking {
+        Linking::Contour => (Vec::new(), link::link(&ridges, &fields.likelihood, &params)),
+        Linking::Paper => {
+            let clusters =
+                cluster::cluster_ridges(&ridges, &fields.likelihood, &opts.cluster_params());
+            let paths = link::paper_paths(&clusters, &ridges);
+            (clusters, paths)
+        }
+    };
     Stages {
         luminance,
         gradient,
@@ -232,15 +238,24 @@ fn run_from_ridges(
 /// guidance field is built on the CPU; the gradient, eqs. (12)–(13) and the
 /// fields run on `opts.backend`, the renormalisation and ridges on the CPU.
 pub fn run_guided(
-    luminance: Vec<f32>,
+    planes: impl Into<Planes>,
     width: usize,
     height: usize,
     curves: &[Vec<kurbo::Point>],
     radius: f32,
     opts: &ImageOptions,
 ) -> Result<Stages> {
+    let planes = planes.into();
+    let luminance = planes.luminance.clone();
     let guide = guidance::field(curves, width, height, radius);
     let mut report = BackendReport::default();
+    if planes.lab.is_some() {
+        let mut gradient = planes.gradient(width, height);
+        guidance::apply(&mut gradient, &guide);
+        let mut fields = fields::compute_fields(&gradient, &opts.fields);
+        guidance::renormalise(&mut fields, &guide);
+        return Ok(run_from_fields(luminance, gradient, fields, opts));
+    }
     let gpu = backend::try_gpu(
         opts.backend,
         &luminance,
@@ -268,10 +283,13 @@ pub fn run_guided(
 /// The strokes of a finished pipeline run, as a drawing with no source and
 /// default provenance.
 pub fn drawing_from_stages(stages: &Stages, opts: &ImageOptions) -> Drawing {
+    let relative = relative::Relative::measure(&stages.ridges, &stages.fields);
     let strokes = stages
         .paths
         .iter()
-        .filter_map(|p| strokes::build_stroke(p, &stages.ridges, &stages.fields, &opts.strokes))
+        .filter_map(|p| {
+            strokes::build_stroke(p, &stages.ridges, &stages.fields, &relative, &opts.strokes)
+        })
         .collect();
     Drawing {
         width: stages.gradient.width as u32,
@@ -296,15 +314,15 @@ pub fn drawing_from_stages(stages: &Stages, opts: &ImageOptions) -> Drawing {
 /// the CPU here even under [`Backend::Gpu`] (see [`run_stages`] for the error).
 pub fn draw_image(image: &DynamicImage, opts: &ImageOptions) -> Drawing {
     let (w, h) = (image.width() as usize, image.height() as usize);
-    let stages = run_stages(load::luminance(image), w, h, opts).unwrap_or_else(|_| {
+    let planes = Planes::of(image, opts.gradient);
+    let stages = run_stages(planes.clone(), w, h, opts).unwrap_or_else(|_| {
         // Only the GPU can fail, and the CPU path cannot.
         let cpu = ImageOptions {
             backend: Backend::Cpu,
             ..*opts
         };
-        let lum = load::luminance(image);
-        let gradient = gradient::sobel(&lum, w, h);
-        run_from_gradient(lum, gradient, &cpu)
+        let gradient = planes.gradient(w, h);
+        run_from_gradient(planes.luminance, gradient, &cpu)
     });
     drawing_from_stages(&stages, opts)
 }
@@ -316,7 +334,7 @@ pub fn draw_image_file(path: &Path, opts: &ImageOptions) -> Result<(Drawing, Sta
         loaded.image.width() as usize,
         loaded.image.height() as usize,
     );
-    let stages = run_stages(load::luminance(&loaded.image), w, h, opts)?;
+    let stages = run_stages(Planes::of(&loaded.image, opts.gradient), w, h, opts)?;
     let mut drawing = drawing_from_stages(&stages, opts);
     drawing.source = loaded.source;
     drawing.provenance.source = path.display().to_string();

@@ -4,6 +4,8 @@
 
 use super::extract::PixelPath;
 use super::fields::Fields;
+use super::link::salience::salience;
+use super::relative::Relative;
 use super::ridge::Ridges;
 use crate::curve::{catmull_rom, sampling::sample_points};
 use crate::{LineKind, Stroke, StrokeAttributes};
@@ -70,11 +72,13 @@ pub fn stroke_opacity(b: f32, p: &StrokeParams) -> f32 {
 }
 
 /// Turns a pixel path into a stroke, or `None` if it is shorter than T_c,
-/// below f_l (unless kept) or fully transparent.
+/// below f_l (unless kept) or fully transparent; f and b are judged
+/// `relative` to the image ([`super::relative`]).
 pub fn build_stroke(
     path: &PixelPath,
     ridges: &Ridges,
     fields: &Fields,
+    relative: &Relative,
     p: &StrokeParams,
 ) -> Option<Stroke> {
     let w = ridges.width;
@@ -108,12 +112,14 @@ pub fn build_stroke(
         .map(|&i| fields.feature_scale[i])
         .sum::<f32>()
         / count;
+    let f = relative.feature_scale.apply(f);
     let b = path
         .pixels
         .iter()
         .map(|&i| fields.blurriness[i])
         .sum::<f32>()
         / count;
+    let b = relative.blurriness.apply(b);
     let width = stroke_width(f, p)?;
     let opacity = stroke_opacity(b, p);
     if opacity <= 0.0 {
@@ -138,6 +144,7 @@ pub fn build_stroke(
             feature_scale: Some(f),
             blurriness: Some(b),
             curvature: None,
+            salience: Some(salience(&path.pixels, &fields.likelihood)),
         },
     })
 }

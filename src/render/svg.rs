@@ -341,6 +341,9 @@ fn attributes(s: &mut String, st: &Stroke) {
     if let Some(v) = a.curvature {
         let _ = write!(s, " data-curvature=\"{}\"", num(f64::from(v)));
     }
+    if let Some(v) = a.salience {
+        let _ = write!(s, " data-salience=\"{}\"", num(f64::from(v)));
+    }
 }
 
 /// SVG path data with coordinates rounded to 1/1000 of a pixel.
@@ -465,6 +468,7 @@ mod tests {
                 feature_scale: Some(0.625),
                 blurriness: Some(0.25),
                 curvature: None,
+                salience: None,
             },
         };
         Drawing {

@@ -1,0 +1,241 @@
+//! A colour gradient: the multi-channel structure tensor of the image in
+//! CIELAB, so that boundaries between regions of like brightness but unlike
+//! colour (an orange tiger on green grass) have a gradient too.
+//!
+//! The image paper works on luminance alone (§4.1). Here every channel c of
+//! (L*, a*, b*) (each divided by 100, so L* spans [0, 1] like luminance) gets
+//! a Sobel gradient ∇c; the tensor S = Σ_c ∇c ∇cᵀ has a largest eigenvalue
+//! λ₁ and eigenvector v. The gradient is √λ₁ · v: on a grey image it is the
+//! luminance gradient (in L*), and across a colour edge it is as strong as
+//! the colour difference. v is defined only up to sign; it is oriented to
+//! point up the channel that changes most along it, so that neighbouring
+//! pixels of one edge agree, as eq. (2) needs.
+
+use super::gradient::{from_vectors, sobel, sobel_vector, Gradient};
+use super::load::luminance;
+use image::DynamicImage;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// What the gradient is taken of.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GradientKind {
+    /// The CIELAB structure tensor (see the module).
+    #[default]
+    Colour,
+    /// Rec. 709 luminance, as in the paper (§4.1).
+    Luminance,
+}
+
+impl std::str::FromStr for GradientKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "colour" | "color" => Ok(GradientKind::Colour),
+            "luminance" => Ok(GradientKind::Luminance),
+            _ => Err(format!("unknown gradient {s:?} (colour, luminance)")),
+        }
+    }
+}
+
+impl GradientKind {
+    /// The option value naming this kind.
+    pub fn name(self) -> &'static str {
+        match self {
+            GradientKind::Colour => "colour",
+            GradientKind::Luminance => "luminance",
+        }
+    }
+}
+
+/// The image planes the pipeline starts from: luminance always (guidance
+/// and debugging use it), CIELAB where the gradient is a colour one.
+#[derive(Clone, Debug)]
+pub struct Planes {
+    /// Luminance in [0, 1].
+    pub luminance: Vec<f32>,
+    /// L*, a*, b* divided by 100, for [`GradientKind::Colour`].
+    pub lab: Option<[Vec<f32>; 3]>,
+}
+
+impl Planes {
+    /// The planes of `image` that `kind` needs.
+    pub fn of(image: &DynamicImage, kind: GradientKind) -> Planes {
+        Planes {
+            luminance: luminance(image),
+            lab: (kind == GradientKind::Colour).then(|| lab_planes(image)),
+        }
+    }
+
+    /// The gradient of these planes on the CPU: the colour gradient where
+    /// there are CIELAB planes, else the luminance's Sobel gradient.
+    pub fn gradient(&self, width: usize, height: usize) -> Gradient {
+        match &self.lab {
+            Some(lab) => colour_gradient(lab, width, height),
+            None => sobel(&self.luminance, width, height),
+        }
+    }
+}
+
+impl From<Vec<f32>> for Planes {
+    fn from(luminance: Vec<f32>) -> Planes {
+        Planes {
+            luminance,
+            lab: None,
+        }
+    }
+}
+
+/// CIELAB planes of an image, each channel divided by 100, alpha composited
+/// over white; `[L*, a*, b*]` per pixel, row-major.
+pub fn lab_planes(image: &DynamicImage) -> [Vec<f32>; 3] {
+    let rgba = image.to_rgba32f();
+    let lab: Vec<[f32; 3]> = rgba
+        .as_raw()
+        .par_chunks(4)
+        .map(|p| {
+            let a = p[3];
+            let over_white = |c: f32| (c * a + (1.0 - a)).clamp(0.0, 1.0);
+            srgb_to_lab([over_white(p[0]), over_white(p[1]), over_white(p[2])])
+        })
+        .collect();
+    let plane = |k: usize| lab.iter().map(|v| v[k]).collect::<Vec<f32>>();
+    [plane(0), plane(1), plane(2)]
+}
+
+/// An sRGB colour (encoded, in [0, 1]) in CIELAB (D65 white), divided by 100.
+pub fn srgb_to_lab(rgb: [f32; 3]) -> [f32; 3] {
+    let linear = |c: f32| {
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let [r, g, b] = rgb.map(linear);
+    // sRGB primaries to XYZ, relative to the D65 white.
+    let x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047;
+    let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    let z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.08883;
+    let f = |t: f32| {
+        const E: f32 = 216.0 / 24389.0;
+        const K: f32 = 24389.0 / 27.0;
+        if t > E {
+            t.cbrt()
+        } else {
+            (K * t + 16.0) / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(x), f(y), f(z));
+    [
+        (116.0 * fy - 16.0) / 100.0,
+        5.0 * (fx - fy),
+        2.0 * (fy - fz),
+    ]
+}
+
+/// The colour gradient of three planes (see the module), magnitudes
+/// normalised by their maximum like [`super::gradient::sobel`].
+pub fn colour_gradient(planes: &[Vec<f32>; 3], width: usize, height: usize) -> Gradient {
+    let per_channel: Vec<Vec<[f32; 2]>> = planes
+        .iter()
+        .map(|p| sobel_vector(p, width, height))
+        .collect();
+    let raw: Vec<[f32; 2]> = (0..width * height)
+        .into_par_iter()
+        .map(|i| {
+            let g = [per_channel[0][i], per_channel[1][i], per_channel[2][i]];
+            tensor_gradient(&g)
+        })
+        .collect();
+    from_vectors(&raw, width, height)
+}
+
+/// √λ₁ · v of the structure tensor of the channel gradients `g`, with v
+/// pointing up the channel that changes most along it.
+pub fn tensor_gradient(g: &[[f32; 2]; 3]) -> [f32; 2] {
+    let (mut sxx, mut sxy, mut syy) = (0.0f32, 0.0f32, 0.0f32);
+    for c in g {
+        sxx += c[0] * c[0];
+        sxy += c[0] * c[1];
+        syy += c[1] * c[1];
+    }
+    let half_trace = 0.5 * (sxx + syy);
+    let root = (0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy).sqrt();
+    let lambda = half_trace + root;
+    if lambda <= 0.0 {
+        return [0.0, 0.0];
+    }
+    // Eigenvector of λ₁: (λ₁ − syy, sxy) or (sxy, λ₁ − sxx), whichever is longer.
+    let (a, b) = ([lambda - syy, sxy], [sxy, lambda - sxx]);
+    let v = if a[0].hypot(a[1]) >= b[0].hypot(b[1]) {
+        a
+    } else {
+        b
+    };
+    let len = v[0].hypot(v[1]);
+    if len == 0.0 {
+        return [0.0, 0.0];
+    }
+    let v = [v[0] / len, v[1] / len];
+    let along = |c: &[f32; 2]| c[0] * v[0] + c[1] * v[1];
+    let main = g
+        .iter()
+        .map(along)
+        .max_by(|p, q| p.abs().total_cmp(&q.abs()))
+        .unwrap_or(0.0);
+    let m = lambda.sqrt() * if main < 0.0 { -1.0 } else { 1.0 };
+    [v[0] * m, v[1] * m]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::{Rgb, RgbImage};
+
+    #[test]
+    fn white_and_black_are_the_ends_of_lightness() {
+        let w = srgb_to_lab([1.0, 1.0, 1.0]);
+        let k = srgb_to_lab([0.0, 0.0, 0.0]);
+        assert!((w[0] - 1.0).abs() < 1e-3 && w[1].abs() < 1e-3 && w[2].abs() < 1e-3);
+        assert!(k[0].abs() < 1e-4);
+    }
+
+    #[test]
+    fn an_edge_between_two_colours_of_equal_luminance_has_a_gradient() {
+        // Two colours of (nearly) equal Rec. 709 luminance, left and right.
+        let (red, green) = ([200u8, 60, 60], [40u8, 112, 40]);
+        let img = RgbImage::from_fn(16, 8, |x, _| Rgb(if x < 8 { red } else { green }));
+        let img = DynamicImage::ImageRgb8(img);
+        let lum = super::super::load::luminance(&img);
+        assert!((lum[0] - lum[15]).abs() < 0.02, "{} {}", lum[0], lum[15]);
+        let g = colour_gradient(&lab_planes(&img), 16, 8);
+        let edge = 4 * 16 + 8;
+        assert!(
+            (g.mag[edge] - 1.0).abs() < 1e-6,
+            "the edge is the strongest"
+        );
+        assert!(
+            g.dir[edge][0].abs() > 0.99,
+            "across the edge: {:?}",
+            g.dir[edge]
+        );
+        assert_eq!(g.mag[4 * 16 + 2], 0.0, "flat inside a region");
+    }
+
+    #[test]
+    fn on_a_grey_image_the_direction_is_the_luminance_gradients() {
+        let img = RgbImage::from_fn(12, 12, |x, y| {
+            let v = (10 * x + 5 * y) as u8;
+            Rgb([v, v, v])
+        });
+        let img = DynamicImage::ImageRgb8(img);
+        let lum = super::super::load::luminance(&img);
+        let a = super::super::gradient::sobel(&lum, 12, 12);
+        let b = colour_gradient(&lab_planes(&img), 12, 12);
+        let i = 6 * 12 + 6;
+        let dot = a.dir[i][0] * b.dir[i][0] + a.dir[i][1] * b.dir[i][1];
+        assert!(dot > 0.99, "{:?} {:?}", a.dir[i], b.dir[i]);
+    }
+}

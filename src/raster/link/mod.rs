@@ -1,0 +1,129 @@
+//! Linking (§4.2): from ridge pixels to ordered pixel paths, one per stroke.
+//!
+//! Two ways, chosen by [`Linking`]:
+//!
+//! * [`Linking::Contour`] (the default) traces chains that each follow one
+//!   contour ([`trace`]), through crossings and across gaps by good
+//!   continuation, and keeps those whose [`salience`] reaches T_h. The
+//!   chains do not depend on T_h, so raising it only removes strokes.
+//! * [`Linking::Paper`] is §4.2 as written: hysteresis clustering with gap
+//!   bridging ([`super::cluster`]) and one cheapest path between the
+//!   farthest pair of each cluster ([`super::extract`]).
+
+pub mod salience;
+pub mod trace;
+
+use super::cluster::{cluster_ridges, Cluster, ClusterParams};
+use super::extract::{main_path, PixelPath, Scratch};
+use super::ridge::Ridges;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use trace::{trace_chains, TraceParams};
+
+/// How ridge pixels become strokes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Linking {
+    /// Chains that follow contours, selected by salience (see the module).
+    #[default]
+    Contour,
+    /// The paper's clusters, one stroke each (§4.2.1–4.2.2).
+    Paper,
+}
+
+impl std::str::FromStr for Linking {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "contour" => Ok(Linking::Contour),
+            "paper" => Ok(Linking::Paper),
+            _ => Err(format!("unknown linking {s:?} (contour, paper)")),
+        }
+    }
+}
+
+impl Linking {
+    /// The option value naming this way.
+    pub fn name(self) -> &'static str {
+        match self {
+            Linking::Contour => "contour",
+            Linking::Paper => "paper",
+        }
+    }
+}
+
+/// ρ of the contour tracing: a chain stops where L falls below this share of
+/// its seed's L (hysteresis relative to the chain, §4.2.1).
+pub const CONTINUATION: f32 = 0.25;
+
+/// Thresholds of linking.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkParams {
+    /// Which linking.
+    pub linking: Linking,
+    /// T_h: least salience of a contour stroke; least L of some pixel of a
+    /// paper cluster.
+    pub high: f32,
+    /// T_l: ridge pixels at or below this are not linked.
+    pub low: f32,
+    /// h_b: the gap-bridging radius and largest eq. (5) cost of a bridge.
+    pub bridge: f32,
+}
+
+/// Links the ridge pixels of `likelihood` into pixel paths.
+pub fn link(ridges: &Ridges, likelihood: &[f32], params: &LinkParams) -> Vec<PixelPath> {
+    match params.linking {
+        Linking::Contour => {
+            let trace = TraceParams {
+                floor: params.low,
+                continuation: CONTINUATION,
+                bridge: params.bridge,
+            };
+            trace_chains(ridges, likelihood, &trace)
+                .into_iter()
+                .filter(|c| salience::salience(&c.pixels, likelihood) >= params.high)
+                .map(|c| PixelPath {
+                    pixels: c.pixels,
+                    closed: c.closed,
+                })
+                .collect()
+        }
+        Linking::Paper => {
+            let clusters = cluster_ridges(
+                ridges,
+                likelihood,
+                &ClusterParams {
+                    high: params.high,
+                    low: params.low,
+                    bridge_radius: params.bridge,
+                    bridge_cost: params.bridge,
+                },
+            );
+            paper_paths(&clusters, ridges)
+        }
+    }
+}
+
+/// One stroke per cluster, as the paper extracts it (§4.2.2).
+pub fn paper_paths(clusters: &[Cluster], ridges: &Ridges) -> Vec<PixelPath> {
+    // Clusters are independent: extract them in parallel, a few chunks a
+    // thread, each with its own image-sized scratch buffers; the order and
+    // the bytes are the same for any number of threads.
+    let chunk = clusters
+        .len()
+        .div_ceil(2 * rayon::current_num_threads())
+        .max(1);
+    clusters
+        .par_chunks(chunk)
+        .map(|group| {
+            let mut scratch = Scratch::new(ridges.width * ridges.height);
+            group
+                .iter()
+                .filter_map(|c| main_path(c, ridges, &mut scratch))
+                .collect::<Vec<_>>()
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .flatten()
+        .collect()
+}
