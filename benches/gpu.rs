@@ -11,6 +11,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fewlines::gpu::{AdapterPolicy, Gpu};
+use fewlines::raster::colour::Planes;
 use fewlines::raster::fields::{compute_fields, FieldParams};
 use fewlines::raster::gradient::sobel;
 use fewlines::raster::ridge::find_ridges;
@@ -53,7 +54,8 @@ fn benches(c: &mut Criterion) {
     };
     for side in sides() {
         let s = side as usize;
-        let lum = picture(side);
+        let planes = Planes::from(picture(side));
+        let lum = &planes.luminance;
         let mut group = c.benchmark_group(format!("fields-{side}"));
         group.sample_size(10);
         if side >= 2048 {
@@ -62,7 +64,7 @@ fn benches(c: &mut Criterion) {
         }
         group.bench_function("cpu", |b| {
             b.iter(|| {
-                let g = sobel(&lum, s, s);
+                let g = sobel(lum, s, s);
                 let f = compute_fields(&g, &params);
                 find_ridges(&f.likelihood, s, s, 0.0)
             })
@@ -85,9 +87,9 @@ fn benches(c: &mut Criterion) {
             frame.elapsed().as_secs_f64() * 1e3
         );
         group.bench_function("gpu upload", |b| {
-            b.iter(|| gpu.upload(&mut f, &lum, None, 0.0).unwrap())
+            b.iter(|| gpu.upload(&mut f, &planes, None, 0.0).unwrap())
         });
-        gpu.upload(&mut f, &lum, None, 0.0).unwrap();
+        gpu.upload(&mut f, &planes, None, 0.0).unwrap();
         if fewlines::gpu::is_software(gpu.info()) && side > 512 {
             // A software adapter needs seconds to minutes a dispatch here;
             // criterion's 11 runs at least would take most of an hour, so
@@ -103,7 +105,10 @@ fn benches(c: &mut Criterion) {
                 b.iter(|| gpu.dispatch(&f, true).unwrap())
             });
             group.bench_function("gpu total (warm)", |b| {
-                b.iter(|| gpu.compute(&lum, s, s, &params, None, Some(0.0)).unwrap())
+                b.iter(|| {
+                    gpu.compute(&planes, s, s, &params, None, Some(0.0))
+                        .unwrap()
+                })
             });
         }
         group.bench_function("gpu readback", |b| b.iter(|| gpu.read(&f, true).unwrap()));
@@ -114,7 +119,7 @@ fn benches(c: &mut Criterion) {
             group.bench_function("gpu guided re-run (warm)", |b| {
                 b.iter(|| {
                     let g = guidance::field(&curves, s, s, params.large_kernel);
-                    gpu.compute(&lum, s, s, &params, Some(&g), None).unwrap()
+                    gpu.compute(&planes, s, s, &params, Some(&g), None).unwrap()
                 })
             });
         }

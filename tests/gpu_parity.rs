@@ -8,6 +8,7 @@
 
 use fewlines::gpu::{AdapterPolicy, Gpu, GpuOutput};
 use fewlines::raster::backend::Backend;
+use fewlines::raster::colour::{colour_gradient, GradientKind, Planes};
 use fewlines::raster::fields::{compute_fields, FieldParams, Fields};
 use fewlines::raster::gradient::{sobel, Gradient};
 use fewlines::raster::guidance;
@@ -153,7 +154,7 @@ fn gpu_fields_and_ridges_match_the_cpu_on_every_fixture() {
         let cpu = compute_fields(&grad, &params);
         let cpu_ridges = find_ridges(&cpu.likelihood, w, h, 0.0);
         let out: GpuOutput = gpu
-            .compute(&lum, w, h, &params, None, Some(0.0))
+            .compute(&Planes::from(lum), w, h, &params, None, Some(0.0))
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_gradients_close(&name, &grad, &out.gradient);
         assert_fields_close(&name, &cpu, &out.fields);
@@ -184,13 +185,129 @@ fn other_kernels_match_too() {
             large_kernel: large,
         };
         let cpu = compute_fields(&sobel(&lum, w, h), &params);
-        let out = gpu.compute(&lum, w, h, &params, None, None).unwrap();
+        let out = gpu
+            .compute(&Planes::from(lum.clone()), w, h, &params, None, None)
+            .unwrap();
         assert!(out.ridges.is_none());
         assert_fields_close(
             &format!("text.png h_d={small} h_b={large}"),
             &cpu,
             &out.fields,
         );
+    }
+}
+
+/// The fixtures with colour (some pixel's a* or b* at least 0.05 from
+/// grey), their CIELAB planes and size.
+fn colour_fixtures() -> Vec<(String, Planes, usize, usize)> {
+    let found: Vec<(String, Planes, usize, usize)> = fixtures()
+        .into_iter()
+        .filter_map(|path| {
+            let name = path.file_name().unwrap().to_string_lossy().to_string();
+            let img = load::load_image(&path, &ImageLimits::default())
+                .unwrap()
+                .image;
+            let (w, h) = (img.width() as usize, img.height() as usize);
+            let planes = Planes::of(&img, GradientKind::Colour);
+            let lab = planes.lab.as_ref().unwrap();
+            let chroma = lab[1]
+                .iter()
+                .chain(&lab[2])
+                .fold(0.0f32, |m, v| m.max(v.abs()));
+            (chroma >= 0.05).then_some((name, planes, w, h))
+        })
+        .collect();
+    let names: Vec<&str> = found.iter().map(|f| f.0.as_str()).collect();
+    assert!(
+        names.contains(&"coffee.png") && names.len() >= 2,
+        "colour fixtures: {names:?}"
+    );
+    found
+}
+
+#[test]
+fn the_colour_gradient_and_fields_match_the_cpu_on_colour_fixtures() {
+    let Some(gpu) = gpu() else { return };
+    let params = FieldParams::default();
+    for (name, planes, w, h) in colour_fixtures() {
+        let name = format!("{name} (colour)");
+        let grad = colour_gradient(planes.lab.as_ref().unwrap(), w, h);
+        let cpu = compute_fields(&grad, &params);
+        let cpu_ridges = find_ridges(&cpu.likelihood, w, h, 0.0);
+        let out = gpu
+            .compute(&planes, w, h, &params, None, Some(0.0))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_gradients_close(&name, &grad, &out.gradient);
+        assert_fields_close(&name, &cpu, &out.fields);
+        let ties = assert_ridges_match(
+            &name,
+            &cpu.likelihood,
+            &cpu_ridges,
+            out.ridges.as_ref().unwrap(),
+            0.0,
+        );
+        let count = cpu_ridges.is_ridge.iter().filter(|&&r| r).count();
+        eprintln!("{name}: {w}×{h}, {count} ridge pixels, {ties} differ at ties");
+        // The same frame again with luminance only: the colour does not stick.
+        let plain = gpu
+            .compute(
+                &Planes::from(planes.luminance.clone()),
+                w,
+                h,
+                &params,
+                None,
+                None,
+            )
+            .unwrap();
+        assert_gradients_close(
+            &format!("{name}, then luminance"),
+            &sobel(&planes.luminance, w, h),
+            &plain.gradient,
+        );
+    }
+}
+
+#[test]
+fn colour_runs_on_the_gpu_through_the_library() {
+    if gpu().is_none() {
+        return;
+    }
+    let cpu_opts = ImageOptions::default();
+    assert_eq!(cpu_opts.gradient, GradientKind::Colour);
+    let gpu_opts = ImageOptions {
+        backend: Backend::Gpu,
+        ..cpu_opts
+    };
+    for (name, planes, w, h) in colour_fixtures() {
+        let on_gpu = raster::run_stages(planes.clone(), w, h, &gpu_opts).unwrap();
+        assert_eq!(on_gpu.backend.used(), "gpu", "{name}");
+        let on_cpu = raster::run_stages(planes.clone(), w, h, &cpu_opts).unwrap();
+        assert_eq!(on_cpu.backend.used(), "cpu", "{name}");
+        assert_fields_close(&name, &on_cpu.fields, &on_gpu.fields);
+        let cpu = raster::drawing_from_stages(&on_cpu, &cpu_opts);
+        let gpu = raster::drawing_from_stages(&on_gpu, &gpu_opts);
+        let (nc, ng) = (cpu.strokes.len(), gpu.strokes.len());
+        assert!(
+            nc.abs_diff(ng) <= nc / 100,
+            "{name}: {nc} strokes on the CPU, {ng} on the GPU"
+        );
+        let (lc, lg) = (total_length(&cpu), total_length(&gpu));
+        assert!(
+            (lc - lg).abs() <= 0.01 * lc.max(1.0),
+            "{name}: stroke length {lc:.1} px on the CPU, {lg:.1} on the GPU"
+        );
+        eprintln!("{name} (colour): {nc} / {ng} strokes, {lc:.1} / {lg:.1} px");
+        // Guided, renormalisation included.
+        let curves = vec![vec![
+            Point::new(0.1 * w as f64, 0.2 * h as f64),
+            Point::new(0.5 * w as f64, 0.6 * h as f64),
+            Point::new(0.9 * w as f64, 0.4 * h as f64),
+        ]];
+        let g = raster::run_guided(planes.clone(), w, h, &curves, 7.0, &gpu_opts).unwrap();
+        let c = raster::run_guided(planes, w, h, &curves, 7.0, &cpu_opts).unwrap();
+        assert_eq!((g.backend.used(), c.backend.used()), ("gpu", "cpu"));
+        assert_gradients_close(&format!("guided {name}"), &c.gradient, &g.gradient);
+        assert_fields_close(&format!("run_guided {name}"), &c.fields, &g.fields);
     }
 }
 
@@ -271,7 +388,14 @@ fn guidance_on_the_gpu_equals_guidance_on_the_cpu() {
     guidance::apply(&mut grad, &guide);
     let cpu = compute_fields(&grad, &params);
     let out = gpu
-        .compute(&lum, w, h, &params, Some(&guide), None)
+        .compute(
+            &Planes::from(lum.clone()),
+            w,
+            h,
+            &params,
+            Some(&guide),
+            None,
+        )
         .unwrap();
     assert_gradients_close("guided camera.png", &grad, &out.gradient);
     assert_fields_close("guided camera.png", &cpu, &out.fields);
@@ -286,7 +410,7 @@ fn guidance_on_the_gpu_equals_guidance_on_the_cpu() {
     assert_fields_close("run_guided camera.png", &c.fields, &g.fields);
     // The same frame again, unguided: the guidance does not stick.
     let plain = gpu
-        .compute(&luminance(&path).0, w, h, &params, None, None)
+        .compute(&Planes::from(luminance(&path).0), w, h, &params, None, None)
         .unwrap();
     assert_fields_close(
         "camera.png after guidance",
@@ -306,7 +430,8 @@ fn a_frame_dispatched_again_gives_the_same_bits() {
     );
     let params = FieldParams::default();
     let mut frame = gpu.frame(w, h, &params).unwrap();
-    gpu.upload(&mut frame, &lum, None, 0.0).unwrap();
+    gpu.upload(&mut frame, &Planes::from(lum), None, 0.0)
+        .unwrap();
     gpu.dispatch(&frame, true).unwrap();
     let first = gpu.read(&frame, true).unwrap();
     gpu.dispatch(&frame, true).unwrap();
@@ -329,7 +454,7 @@ fn images_over_the_limits_are_errors_not_panics() {
     assert!(huge.to_string().contains("max_"), "{huge}");
     assert!(gpu.frame(0, 5, &FieldParams::default()).is_err());
     // And the work still goes on afterwards.
-    let lum = vec![0.5f32; 64];
+    let lum = Planes::from(vec![0.5f32; 64]);
     assert!(gpu
         .compute(&lum, 8, 8, &FieldParams::default(), None, None)
         .is_ok());

@@ -3,6 +3,7 @@
 
 use super::layout::{Params, Reduce};
 use super::{Gpu, GpuError, GpuOutput};
+use crate::raster::colour::Planes;
 use crate::raster::fields::{FieldParams, Fields};
 use crate::raster::fit::Kernels;
 use crate::raster::gradient::Gradient;
@@ -34,6 +35,7 @@ const COMMON: &str = include_str!("../../shaders/common.wgsl");
 /// The compiled compute pipelines.
 pub(super) struct Pipelines {
     sobel: ComputePipeline,
+    sobel_colour: ComputePipeline,
     split: ComputePipeline,
     partial: ComputePipeline,
     finish: ComputePipeline,
@@ -65,6 +67,7 @@ impl Pipelines {
         let reduce = include_str!("../../shaders/reduce.wgsl");
         Pipelines {
             sobel: pipeline(device, gradient, "sobel"),
+            sobel_colour: pipeline(device, gradient, "sobel_colour"),
             split: pipeline(
                 device,
                 include_str!("../../shaders/gradient_split.wgsl"),
@@ -96,6 +99,13 @@ struct Reduction {
     _uniform: Buffer,
 }
 
+/// The CIELAB planes of a frame and the bind group of the colour gradient
+/// pass, made when a frame first gets colour.
+struct Lab {
+    planes: [Buffer; 3],
+    group: BindGroup,
+}
+
 /// The buffers and bind groups of one image size and kernel pair, kept
 /// between runs.
 pub struct Frame {
@@ -104,6 +114,10 @@ pub struct Frame {
     params: Params,
     field_params: FieldParams,
     lum: Buffer,
+    /// The CIELAB planes, allocated by the first upload that has them.
+    lab: Option<Lab>,
+    /// Whether the last upload had CIELAB planes (the colour gradient).
+    colour: bool,
     dir: Buffer,
     mag: Buffer,
     e_small: Buffer,
@@ -376,6 +390,8 @@ impl Gpu {
             params,
             field_params: *fp,
             lum,
+            lab: None,
+            colour: false,
             is_ridge,
             dir,
             mag,
@@ -403,21 +419,79 @@ impl Gpu {
         Ok(frame)
     }
 
-    /// Uploads the luminance (and the guidance field, if any) of a frame,
-    /// and T_l for the ridge test.
+    /// The three CIELAB plane buffers of a `width`×`height` frame and the
+    /// bind group of the colour gradient pass over them.
+    fn lab_buffers(
+        &self,
+        width: u32,
+        height: u32,
+        uniform: &Buffer,
+        raw: &Buffer,
+        norm: &Buffer,
+    ) -> Lab {
+        let d = &self.device;
+        let n = u64::from(width) * u64::from(height);
+        let dst = BufferUsages::COPY_DST;
+        let planes = [
+            storage(d, "lab_l", n * 4, dst),
+            storage(d, "lab_a", n * 4, dst),
+            storage(d, "lab_b", n * 4, dst),
+        ];
+        let group = bind(
+            d,
+            &self.pipelines.sobel_colour,
+            &[
+                (0, uniform),
+                (2, raw),
+                (3, norm),
+                (4, &planes[0]),
+                (5, &planes[1]),
+                (6, &planes[2]),
+            ],
+        );
+        Lab { planes, group }
+    }
+
+    /// Uploads the planes of a frame (luminance, and CIELAB where the
+    /// gradient is a colour one: then the dispatch takes the colour
+    /// gradient), the guidance field if any, and T_l for the ridge test.
+    /// The frame's CIELAB buffers are allocated by the first upload that
+    /// has CIELAB planes, and kept.
     pub fn upload(
         &self,
         frame: &mut Frame,
-        luminance: &[f32],
+        planes: &Planes,
         guide: Option<&GuidanceField>,
         ridge_low: f32,
     ) -> Result<(), GpuError> {
         let n = (frame.width * frame.height) as usize;
-        if luminance.len() != n {
+        if planes.luminance.len() != n {
             return Err(GpuError::new("luminance does not match the frame's size"));
         }
+        if let Some(lab) = &planes.lab {
+            if lab.iter().any(|c| c.len() != n) {
+                return Err(GpuError::new("CIELAB planes do not match the frame's size"));
+            }
+        }
         self.queue
-            .write_buffer(&frame.lum, 0, bytemuck::cast_slice(luminance));
+            .write_buffer(&frame.lum, 0, bytemuck::cast_slice(&planes.luminance));
+        frame.colour = false;
+        if let Some(lab) = &planes.lab {
+            let buffers = frame.lab.get_or_insert_with(|| {
+                self.lab_buffers(
+                    frame.width,
+                    frame.height,
+                    &frame.uniform,
+                    &frame.raw,
+                    &frame.norm,
+                )
+            });
+            for (buffer, plane) in buffers.planes.iter().zip(lab) {
+                self.queue
+                    .write_buffer(buffer, 0, bytemuck::cast_slice(plane));
+            }
+            frame.colour = true;
+        }
         frame.guided = false;
         if let Some(g) = guide {
             if g.weight.len() != n || g.normal.len() != n {
@@ -462,7 +536,10 @@ impl Gpu {
             pass(enc, &p.finish, &r.finish, (1, 1));
         };
         let g = &frame.groups;
-        pass(&mut enc, &p.sobel, &g[0], grid);
+        match (&frame.lab, frame.colour) {
+            (Some(lab), true) => pass(&mut enc, &p.sobel_colour, &lab.group, grid),
+            _ => pass(&mut enc, &p.sobel, &g[0], grid),
+        }
         reduce(&mut enc, &frame.reduce_norm);
         pass(&mut enc, &p.split, &g[1], grid);
         if frame.guided {
@@ -592,12 +669,14 @@ impl Gpu {
         })
     }
 
-    /// The whole GPU stage for one image: luminance (row-major,
-    /// `width`×`height`) to gradient, fields and, with `ridge_low`, ridges.
-    /// The frame's buffers are kept for the next call of the same size.
+    /// The whole GPU stage for one image: its planes (row-major,
+    /// `width`×`height`; the colour gradient where they hold CIELAB, else
+    /// the luminance's Sobel gradient) to gradient, fields and, with
+    /// `ridge_low`, ridges. The frame's buffers are kept for the next call
+    /// of the same size.
     pub fn compute(
         &self,
-        luminance: &[f32],
+        planes: &Planes,
         width: usize,
         height: usize,
         fp: &FieldParams,
@@ -619,7 +698,7 @@ impl Gpu {
             return Err(GpuError::new("no frame"));
         };
         let ridges = ridge_low.is_some();
-        self.upload(frame, luminance, guide, ridge_low.unwrap_or(0.0))?;
+        self.upload(frame, planes, guide, ridge_low.unwrap_or(0.0))?;
         self.dispatch(frame, ridges)?;
         self.read(frame, ridges)
     }

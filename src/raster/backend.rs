@@ -8,6 +8,7 @@
 //! limits) falls back to the CPU and is noted in the [`BackendReport`]; under
 //! `Gpu` it is an [`Error::Gpu`].
 
+use super::colour::Planes;
 use super::fields::{FieldParams, Fields};
 use super::gradient::Gradient;
 use super::guidance::GuidanceField;
@@ -96,12 +97,13 @@ pub struct GpuOutput {
     pub ridges: Option<Ridges>,
 }
 
-/// Runs the GPU stage if `backend` allows it: `Ok(Some)` with its results,
-/// `Ok(None)` where the CPU must run (with the reason in `report`), or the
-/// error under [`Backend::Gpu`].
+/// Runs the GPU stage on `planes` (the colour gradient where they hold
+/// CIELAB) if `backend` allows it: `Ok(Some)` with its results, `Ok(None)`
+/// where the CPU must run (with the reason in `report`), or the error under
+/// [`Backend::Gpu`].
 pub(crate) fn try_gpu(
     backend: Backend,
-    luminance: &[f32],
+    planes: &Planes,
     (width, height): (usize, usize),
     params: &FieldParams,
     guide: Option<&GuidanceField>,
@@ -111,14 +113,7 @@ pub(crate) fn try_gpu(
     if backend == Backend::Cpu {
         return Ok(None);
     }
-    let outcome = run_gpu(
-        backend,
-        luminance,
-        (width, height),
-        params,
-        guide,
-        ridge_low,
-    );
+    let outcome = run_gpu(backend, planes, (width, height), params, guide, ridge_low);
     match outcome {
         Ok((out, name)) => {
             report.adapter = Some(name);
@@ -136,7 +131,7 @@ pub(crate) fn try_gpu(
 #[cfg(feature = "gpu")]
 fn run_gpu(
     backend: Backend,
-    luminance: &[f32],
+    planes: &Planes,
     (width, height): (usize, usize),
     params: &FieldParams,
     guide: Option<&GuidanceField>,
@@ -153,7 +148,7 @@ fn run_gpu(
     // keeps one from ending the run.
     let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         let gpu = Gpu::shared(policy)?;
-        let out = gpu.compute(luminance, width, height, params, guide, ridge_low)?;
+        let out = gpu.compute(planes, width, height, params, guide, ridge_low)?;
         Ok((out, gpu.info().name.clone()))
     }));
     match run {
@@ -169,7 +164,7 @@ fn run_gpu(
 #[cfg(not(feature = "gpu"))]
 fn run_gpu(
     _: Backend,
-    _: &[f32],
+    _: &Planes,
     _: (usize, usize),
     _: &FieldParams,
     _: Option<&GuidanceField>,

@@ -92,8 +92,11 @@ pub struct Branches<'a> {
 
 /// The stroke of one cluster as the paper extracts it (§4.2.2): the
 /// cheapest path between its farthest pair, closed if a second, separate
-/// path joins the pair.
+/// path joins the pair. `None` for a cluster of one pixel.
 pub fn main_path(part: &[usize], ridges: &Ridges, scratch: &mut Scratch) -> Option<PixelPath> {
+    if part.len() < 2 {
+        return None;
+    }
     let w = ridges.width;
     let (a, b) = farthest_pair(part, w);
     scratch.mark(part, 1);

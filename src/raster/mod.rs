@@ -132,8 +132,8 @@ pub struct Stages {
 }
 
 /// Runs the pipeline on an image's planes up to the extracted paths, with
-/// the gradient, fields and ridges on `opts.backend` (a colour gradient
-/// where `planes` hold CIELAB, on the CPU). Fails only where
+/// the gradient (a colour gradient where `planes` hold CIELAB), fields and
+/// ridges on `opts.backend`. Fails only where
 /// [`Backend::Gpu`] was asked for and the GPU failed ([`crate::Error::Gpu`]).
 pub fn run_stages(
     planes: impl Into<Planes>,
@@ -144,13 +144,9 @@ pub fn run_stages(
     let planes = planes.into();
     let luminance = planes.luminance.clone();
     let mut report = BackendReport::default();
-    if planes.lab.is_some() {
-        let gradient = planes.gradient(width, height);
-        return Ok(run_from_gradient(luminance, gradient, opts));
-    }
     let gpu = backend::try_gpu(
         opts.backend,
-        &luminance,
+        &planes,
         (width, height),
         &opts.fields,
         None,
@@ -171,7 +167,7 @@ pub fn run_stages(
             report,
         ));
     }
-    let gradient = gradient::sobel(&luminance, width, height);
+    let gradient = planes.gradient(width, height);
     let mut stages = run_from_gradient(luminance, gradient, opts);
     stages.backend = report;
     Ok(stages)
@@ -249,16 +245,9 @@ pub fn run_guided(
     let luminance = planes.luminance.clone();
     let guide = guidance::field(curves, width, height, radius);
     let mut report = BackendReport::default();
-    if planes.lab.is_some() {
-        let mut gradient = planes.gradient(width, height);
-        guidance::apply(&mut gradient, &guide);
-        let mut fields = fields::compute_fields(&gradient, &opts.fields);
-        guidance::renormalise(&mut fields, &guide);
-        return Ok(run_from_fields(luminance, gradient, fields, opts));
-    }
     let gpu = backend::try_gpu(
         opts.backend,
-        &luminance,
+        &planes,
         (width, height),
         &opts.fields,
         Some(&guide),
@@ -268,7 +257,7 @@ pub fn run_guided(
     let (gradient, mut fields) = match gpu {
         Some(out) => (out.gradient, out.fields),
         None => {
-            let mut gradient = gradient::sobel(&luminance, width, height);
+            let mut gradient = planes.gradient(width, height);
             guidance::apply(&mut gradient, &guide);
             let fields = fields::compute_fields(&gradient, &opts.fields);
             (gradient, fields)

@@ -72,8 +72,8 @@ pub fn stroke_opacity(b: f32, p: &StrokeParams) -> f32 {
 }
 
 /// Turns a pixel path into a stroke, or `None` if it is shorter than T_c,
-/// below f_l (unless kept) or fully transparent; f and b are judged
-/// `relative` to the image ([`super::relative`]).
+/// below f_l (unless kept) or fully transparent; f is judged `relative` to
+/// the image ([`super::relative`]).
 pub fn build_stroke(
     path: &PixelPath,
     ridges: &Ridges,
@@ -119,7 +119,6 @@ pub fn build_stroke(
         .map(|&i| fields.blurriness[i])
         .sum::<f32>()
         / count;
-    let b = relative.blurriness.apply(b);
     let width = stroke_width(f, p)?;
     let opacity = stroke_opacity(b, p);
     if opacity <= 0.0 {

@@ -10,6 +10,7 @@
 //!   bridging ([`super::cluster`]) and one cheapest path between the
 //!   farthest pair of each cluster ([`super::extract`]).
 
+pub mod join;
 pub mod salience;
 pub mod trace;
 

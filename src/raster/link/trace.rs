@@ -9,20 +9,23 @@
 //! * where no neighbour continues it, it jumps a gap of up to h_b pixels to
 //!   a ridge pixel with a like normal ahead, when the eq. (5) cost of the jump
 //!   is below h_b (the paper's bridging rule, §4.2.1);
-//! * where the pixels ahead already belong to another chain (a crossing), it
-//!   passes through them when the ridge goes on beyond with the chain's own
-//!   direction, so two crossing contours stay two straight strokes; where it
-//!   does not (a T-junction), it stops on the other chain;
+//! * where another chain crosses it, the same jump carries it over the
+//!   crossing to where its ridge goes on, so two crossing contours stay two
+//!   straight strokes; at a T-junction nothing goes on beyond the bar, and
+//!   the stem stops on it;
 //! * where it comes back to its own start, it closes into a loop;
-//! * it stops where L falls below ρ times the L of its seed (hysteresis
-//!   relative to the chain's own strength: a strong contour does not run on
-//!   into the weak texture beside it, and the chains do not depend on T_h).
+//! * it stops where L falls below ρ times the mean L of its last few
+//!   pixels (hysteresis relative to the chain's own strength: a strong
+//!   contour does not run on into the weak texture beside it, while its
+//!   strength may change gradually along it; and the chains do not depend
+//!   on T_h).
 //!
 //! Seeds are taken in order of falling L (ties by pixel index) and the
 //! tracing is sequential, so the chains are the same on every run.
 
 use super::super::cost::link_cost;
 use super::super::ridge::Ridges;
+use super::join::join_ends;
 
 /// What a traced chain is made of.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,7 +41,8 @@ pub struct Chain {
 pub struct TraceParams {
     /// T_l: ridge pixels at or below this are never traced.
     pub floor: f32,
-    /// ρ: a chain stops at pixels with L below ρ · L(seed).
+    /// ρ: a chain stops at pixels with L below ρ times the mean L of its
+    /// last [`RECENT`] pixels.
     pub continuation: f32,
     /// Radius of the gap search and largest eq. (5) cost of a jump (h_b).
     pub bridge: f32,
@@ -51,8 +55,8 @@ const STEP_CONE_COS: f32 = 0.5;
 const BRIDGE_CONE_COS: f32 = 0.866;
 /// Least |n_i·n_j| of two pixels on one contour, for a step or a jump (30°).
 const LIKE_NORMALS: f32 = 0.866;
-/// How many pixels of another chain a crossing may pass over.
-const CROSSING_REACH: usize = 3;
+/// How many pixels back the chain's strength is measured over.
+const RECENT: usize = 8;
 /// How many pixels back the chain's direction is measured over.
 const DIRECTION_SPAN: usize = 4;
 
@@ -82,7 +86,7 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
         let id = chains.len() as u32;
         chains.push(tracer.trace_from(seed, id));
     }
-    chains
+    join_ends(chains, ridges, params.bridge)
 }
 
 /// The tracing state: which chain owns each pixel.
@@ -103,20 +107,41 @@ enum End {
 }
 
 impl Tracer<'_> {
+    /// Claims pixel `q` for chain `id`, with the ridge pixels right beside
+    /// it across the ridge: where a crest falls exactly between two rows of
+    /// pixels both are ridge pixels, and the second row would otherwise be
+    /// traced as a parallel double of the line.
+    fn claim(&mut self, q: usize, id: u32) {
+        self.owner[q] = id;
+        let nq = self.ridges.normal[q];
+        let pq = self.pos(q);
+        for r in neighbours(q, self.ridges.width, self.ridges.height) {
+            if !self.usable[r] || self.owner[r] != FREE {
+                continue;
+            }
+            let pr = self.pos(r);
+            let s = [pr[0] - pq[0], pr[1] - pq[1]];
+            let across = (s[0] * nq[0] + s[1] * nq[1]).abs() / s[0].hypot(s[1]);
+            let nr = self.ridges.normal[r];
+            if across > 0.9 && (nq[0] * nr[0] + nq[1] * nr[1]).abs() >= LIKE_NORMALS {
+                self.owner[r] = id;
+            }
+        }
+    }
+
     fn trace_from(&mut self, seed: usize, id: u32) -> Chain {
-        self.owner[seed] = id;
+        self.claim(seed, id);
         let n = self.ridges.normal[seed];
         let tangent = [-n[1], n[0]];
-        let stop = self.params.continuation * self.likelihood[seed];
         let mut forward = vec![seed];
-        if let End::Loop = self.extend(&mut forward, tangent, id, stop) {
+        if let End::Loop = self.extend(&mut forward, tangent, id) {
             return Chain {
                 pixels: forward,
                 closed: true,
             };
         }
         let mut backward = vec![seed];
-        self.extend(&mut backward, [-tangent[0], -tangent[1]], id, stop);
+        self.extend(&mut backward, [-tangent[0], -tangent[1]], id);
         backward.reverse();
         backward.pop();
         backward.extend(forward);
@@ -136,7 +161,7 @@ impl Tracer<'_> {
         self.usable[i] && self.owner[i] == FREE && self.likelihood[i] >= stop
     }
 
-    /// The chain's direction at its end: the tangent at the last pixel,
+    /// The chain's direction at its end: the tangent of its recent normal,
     /// oriented like the step over the last few pixels (or like `initial`).
     fn direction(&self, path: &[usize], initial: [f32; 2]) -> [f32; 2] {
         let last = *path.last().expect("a chain has a pixel");
@@ -149,7 +174,7 @@ impl Tracer<'_> {
         } else {
             initial
         };
-        let n = self.ridges.normal[last];
+        let n = self.recent_normal(path);
         let t = [-n[1], n[0]];
         let t = if t[0] * reference[0] + t[1] * reference[1] < 0.0 {
             [-t[0], -t[1]]
@@ -168,31 +193,26 @@ impl Tracer<'_> {
     }
 
     /// Grows `path` from its last pixel along `initial` until it ends.
-    fn extend(&mut self, path: &mut Vec<usize>, initial: [f32; 2], id: u32, stop: f32) -> End {
+    fn extend(&mut self, path: &mut Vec<usize>, initial: [f32; 2], id: u32) -> End {
         loop {
+            let recent = &path[path.len().saturating_sub(RECENT)..];
+            let mean =
+                recent.iter().map(|&i| self.likelihood[i]).sum::<f32>() / recent.len() as f32;
+            let stop = self.params.continuation * mean;
             let d = self.direction(path, initial);
             let p = *path.last().expect("a chain has a pixel");
             if let Some(q) = self.best_step(p, d, stop) {
-                self.owner[q] = id;
+                self.claim(q, id);
                 path.push(q);
                 continue;
             }
             if path.len() > 2 * DIRECTION_SPAN && self.reaches_start(p, path[0], d) {
                 return End::Loop;
             }
-            if let Some(through) = self.crossing(p, d, id, stop) {
-                for &q in &through[..through.len() - 1] {
-                    path.push(q);
-                }
-                let q = *through.last().expect("a crossing ends on a free pixel");
-                self.owner[q] = id;
-                path.push(q);
-                continue;
-            }
-            if let Some(q) = self.bridge(p, d, stop) {
+            if let Some(q) = self.bridge(p, self.recent_normal(path), d, stop) {
                 for q in line_pixels(p, q, self.ridges.width).into_iter().skip(1) {
                     if self.owner[q] == FREE {
-                        self.owner[q] = id;
+                        self.claim(q, id);
                     }
                     path.push(q);
                 }
@@ -238,62 +258,38 @@ impl Tracer<'_> {
         len <= 2.0 * std::f32::consts::SQRT_2 && (len == 0.0 || s[0] * d[0] + s[1] * d[1] > 0.0)
     }
 
-    /// At a crossing: the pixels straight ahead of `p`, over at most
-    /// [`CROSSING_REACH`] pixels of other chains, to a free ridge pixel whose
-    /// normal is like `p`'s. `None` if the way ahead is not another chain, or
-    /// if the ridge does not go on beyond it.
-    fn crossing(&self, p: usize, d: [f32; 2], id: u32, stop: f32) -> Option<Vec<usize>> {
-        let (w, h) = (self.ridges.width, self.ridges.height);
-        let np = self.ridges.normal[p];
-        let pp = self.pos(p);
-        let mut through = Vec::new();
-        for k in 1..=CROSSING_REACH + 2 {
-            let x = (pp[0] + d[0] * k as f32).round();
-            let y = (pp[1] + d[1] * k as f32).round();
-            if x < 0.0 || y < 0.0 || x >= w as f32 || y >= h as f32 {
-                return None;
-            }
-            let q = y as usize * w + x as usize;
-            if through.last() == Some(&q) || q == p {
-                continue;
-            }
-            // A free pixel beyond: look at it and its neighbours for the way on.
-            let on = std::iter::once(q)
-                .chain(neighbours(q, w, h))
-                .filter(|&r| self.free(r, stop))
-                .filter(|&r| {
-                    let nr = self.ridges.normal[r];
-                    (np[0] * nr[0] + np[1] * nr[1]).abs() >= LIKE_NORMALS
-                })
-                .min_by(|&a, &b| {
-                    let (pa, pb) = (self.pos(a), self.pos(b));
-                    let da = (pa[0] - x).hypot(pa[1] - y);
-                    let db = (pb[0] - x).hypot(pb[1] - y);
-                    da.total_cmp(&db).then(a.cmp(&b))
-                });
-            if !through.is_empty() {
-                if let Some(r) = on {
-                    through.push(r);
-                    return Some(through);
-                }
-            }
-            let other = self.owner[q] != FREE && self.owner[q] != id;
-            if !other || through.len() >= CROSSING_REACH {
-                return None;
-            }
-            through.push(q);
+    /// The mean normal of the last few ridge pixels of `path` (signs
+    /// aligned): near a junction or crossing the last pixel's own normal is
+    /// bent by the other edge, the chain's recent normal is not.
+    fn recent_normal(&self, path: &[usize]) -> [f32; 2] {
+        let last = self.ridges.normal[*path.last().expect("a chain has a pixel")];
+        let mut sum = [0.0f32, 0.0f32];
+        for &i in path.iter().rev().take(2 * DIRECTION_SPAN) {
+            let n = self.ridges.normal[i];
+            let sign = if n[0] * last[0] + n[1] * last[1] < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            sum = [sum[0] + sign * n[0], sum[1] + sign * n[1]];
         }
-        None
+        let len = sum[0].hypot(sum[1]);
+        if len > 0.0 {
+            [sum[0] / len, sum[1] / len]
+        } else {
+            last
+        }
     }
 
-    /// The far side of a gap: the free ridge pixel within h_b ahead of `p`
-    /// (a 30° cone) with a like normal and the lowest eq. (5) cost, if that
-    /// cost is below h_b (§4.2.1).
-    fn bridge(&self, p: usize, d: [f32; 2], stop: f32) -> Option<usize> {
+    /// The far side of a gap, or of another chain crossing this one: the
+    /// free ridge pixel within h_b ahead of `p` (a 30° cone about `d`) with
+    /// a normal like `np` and the lowest eq. (5) cost, if that cost is below
+    /// h_b (§4.2.1). At a T-junction nothing lies beyond the bar, so a stem
+    /// stops on it.
+    fn bridge(&self, p: usize, np: [f32; 2], d: [f32; 2], stop: f32) -> Option<usize> {
         let (w, h) = (self.ridges.width, self.ridges.height);
         let radius = self.params.bridge;
         let r = radius.floor() as isize;
-        let np = self.ridges.normal[p];
         let pp = self.pos(p);
         let (px, py) = ((p % w) as isize, (p / w) as isize);
         let mut best: Option<(f32, usize)> = None;
