@@ -4,40 +4,43 @@
 //! drawing, on the shared photographs (skipped if they are absent).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fewlines::raster::{self, fields, gradient, load, ImageOptions};
+use fewlines::pipeline::{backend::Backend, ImagePipeline};
+use fewlines::raster::{fields, gradient, load, ImageOptions};
 use std::path::Path;
 
-fn photo(name: &str, side: u32) -> Option<Vec<f32>> {
+fn photo(name: &str, side: u32) -> Option<image::DynamicImage> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/data/images")
         .join(name);
     let img = image::open(path).ok()?;
     let img = img.resize_exact(side, side, image::imageops::FilterType::Triangle);
-    Some(load::luminance(&img))
+    Some(img)
 }
 
 fn benches(c: &mut Criterion) {
     let opts = ImageOptions::default();
     for side in [512u32, 2048] {
-        let Some(lum) = photo("astronaut.png", side) else {
+        let Some(img) = photo("astronaut.png", side) else {
             eprintln!("../shared/data/images/astronaut.png is absent; skipping");
             return;
         };
+        let lum = load::luminance(&img);
         let s = side as usize;
         let mut group = c.benchmark_group(format!("astronaut-{side}"));
         group.sample_size(10);
         group.bench_function("gradient", |b| b.iter(|| gradient::sobel(&lum, s, s)));
         let grad = gradient::sobel(&lum, s, s);
         group.bench_function("fields", |b| {
-            b.iter(|| fields::compute_fields(&grad, &opts.fields))
+            b.iter(|| fields::compute_fields(&grad, &opts.field_params()))
         });
         group.bench_function("gradient+fields", |b| {
-            b.iter(|| fields::compute_fields(&gradient::sobel(&lum, s, s), &opts.fields))
+            b.iter(|| fields::compute_fields(&gradient::sobel(&lum, s, s), &opts.field_params()))
         });
         group.bench_function("strokes", |b| {
             b.iter(|| {
-                let stages = raster::run_stages(lum.clone(), s, s, &opts).unwrap();
-                raster::drawing_from_stages(&stages, &opts)
+                let mut p = ImagePipeline::new(&img, Backend::Cpu);
+                p.set_options(opts.clone());
+                p.drawing().unwrap()
             })
         });
         group.finish();

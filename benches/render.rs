@@ -7,7 +7,8 @@
 //! `cargo bench --bench render`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fewlines::raster::{draw_image, ImageOptions};
+use fewlines::pipeline::draw_image;
+use fewlines::raster::ImageOptions;
 use fewlines::render::{encode, Format, OutputOptions};
 use fewlines::{Drawing, LineKind, Provenance, SourceImage, Stroke, StrokeAttributes};
 use kurbo::{BezPath, Point};
@@ -63,6 +64,7 @@ fn synthetic(n: usize) -> Drawing {
             input_kind: "image".into(),
             source: "synthetic".into(),
             parameters: serde_json::Value::Null,
+            output: None,
             seed: 0,
         },
     }

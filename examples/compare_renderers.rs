@@ -5,7 +5,8 @@
 //!
 //! `cargo run --release --example compare_renderers -- OUT_DIR`
 
-use fewlines::raster::{draw_image, ImageOptions};
+use fewlines::pipeline::draw_image;
+use fewlines::raster::ImageOptions;
 use fewlines::render::{encode, Format, OutputOptions};
 use std::path::Path;
 use std::process::Command;

@@ -2,7 +2,8 @@
 //! finding where a whole-process run spends its time:
 //! `cargo run --release --example phase_times -- IMAGE`.
 
-use fewlines::raster::{self, cluster, extract, fields, gradient, load, ridge, ImageOptions};
+use fewlines::pipeline::ImagePipeline;
+use fewlines::raster::{cluster, extract, fields, gradient, load, ridge, ImageOptions};
 use std::time::Instant;
 
 fn main() {
@@ -15,7 +16,7 @@ fn main() {
         println!("{name:>12}: {:7.1} ms", now - last);
         last = now;
     };
-    let loaded = load::load_image(path.as_ref(), &opts.limits).expect("load");
+    let loaded = load::load_image(path.as_ref(), &opts.limits()).expect("load");
     lap("decode");
     let (w, h) = (
         loaded.image.width() as usize,
@@ -25,16 +26,11 @@ fn main() {
     lap("luminance");
     let grad = gradient::sobel(&lum, w, h);
     lap("gradient");
-    let f = fields::compute_fields(&grad, &opts.fields);
+    let f = fields::compute_fields(&grad, &opts.field_params());
     lap("fields");
     let r = ridge::find_ridges(&f.likelihood, w, h, opts.ridge_low);
     lap("ridges");
-    let params = cluster::ClusterParams {
-        high: opts.ridge_high,
-        low: opts.ridge_low,
-        bridge_radius: opts.fields.large_kernel,
-        bridge_cost: opts.fields.large_kernel,
-    };
+    let params = opts.cluster_params();
     let c = cluster::cluster_ridges(&r, &f.likelihood, &params);
     lap("clusters");
     let mut scratch = extract::Scratch::new(w * h);
@@ -43,10 +39,10 @@ fn main() {
         .map(|c| extract::extract_strokes(c, &r, None, &mut scratch).len())
         .sum();
     lap("extract(1t)");
-    let stages = raster::run_stages(lum, w, h, &opts).expect("CPU backend");
+    let mut pipeline = ImagePipeline::from_loaded(loaded, "", opts.clone());
+    pipeline.run().expect("CPU backend");
     lap("all stages");
-    let mut drawing = raster::drawing_from_stages(&stages, &opts);
-    drawing.source = loaded.source;
+    let drawing = pipeline.drawing().expect("CPU backend");
     lap("strokes");
     let svg = fewlines::render::svg::to_string(&drawing);
     lap("svg");

@@ -1,8 +1,9 @@
 //! The one middle form: every input becomes a [`Drawing`] of [`Stroke`]s, and
 //! every writer reads only that.
 
+use crate::render::settings::OutputSettings;
 use kurbo::{BezPath, Point};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What kind of feature a stroke depicts. Each kind gets its own sub-group in
 /// the SVG `lines` layer, in the order of [`LineKind::ALL`].
@@ -85,19 +86,31 @@ pub struct Stroke {
     pub attributes: StrokeAttributes,
 }
 
-/// Where a drawing came from and every parameter that made it, so a written
-/// SVG can be re-run exactly. Serialised as JSON into the SVG `<metadata>`.
-#[derive(Clone, Debug, Serialize)]
+/// Where a drawing came from and every option that made it, so a written
+/// SVG can be re-run exactly. Written as JSON into the SVG `<metadata>` and
+/// read back (`fewlines guide`) with serde.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Provenance {
     /// The program and version that made the drawing.
+    #[serde(default)]
     pub generator: String,
     /// "image" or "mesh".
+    #[serde(default)]
     pub input_kind: String,
     /// The input file as given on the command line.
+    #[serde(default)]
     pub source: String,
-    /// Every parameter, by its long option name.
+    /// The pipeline's options record ([`crate::raster::ImageOptions`] or
+    /// [`crate::mesh::MeshOptions`]) as serde writes it, by option name,
+    /// with what the run found (the backend used, the camera).
+    #[serde(default)]
     pub parameters: serde_json::Value,
+    /// The writer's options record, where the drawing was written by a
+    /// caller that knows it (the command line does).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub output: Option<OutputSettings>,
     /// The random seed (mesh chaining); 0 where nothing is random.
+    #[serde(default)]
     pub seed: u64,
 }
 

@@ -3,7 +3,10 @@
 use std::path::PathBuf;
 
 /// Everything that can go wrong in the library. Variants that blame the
-/// input map to exit code 2 in the CLI; the rest to exit code 1.
+/// input map to exit code 2 in the CLI ([`Error::is_bad_input`]); the rest
+/// to exit code 1. Causes are kept as sources, so a caller can walk the
+/// chain (`std::error::Error::source`) down to the GPU's or the file
+/// system's own error.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
@@ -21,16 +24,44 @@ pub enum Error {
     /// `--backend gpu` was asked for and the GPU could not do the work (no
     /// adapter, a lost device, an image over the adapter's limits, or a
     /// build without the `gpu` feature).
-    #[error("GPU backend: {0}")]
-    Gpu(String),
+    #[error("GPU backend")]
+    Gpu(#[source] GpuError),
     /// Writing an output failed.
-    #[error("{}: {cause}", path.display())]
+    #[error("{}", path.display())]
     Write {
         /// The file that could not be written.
         path: PathBuf,
-        /// What went wrong.
-        cause: String,
+        /// What the file system said.
+        #[source]
+        source: std::io::Error,
     },
+    /// A bug in fewlines, not in its input: exit code 1, never blamed on
+    /// the user.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+/// Why the GPU could not do the work, the same value from the device up to
+/// the command line. The message is one line.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct GpuError {
+    /// What went wrong, one line.
+    pub message: String,
+    /// True when the only adapters are software ones and only hardware ones
+    /// were allowed: the expected case on a machine without a GPU, not a
+    /// failure.
+    pub software_only: bool,
+}
+
+impl GpuError {
+    /// A GPU error with `text` (line breaks become spaces).
+    pub fn new(text: impl Into<String>) -> GpuError {
+        GpuError {
+            message: text.into().replace('\n', " "),
+            software_only: false,
+        }
+    }
 }
 
 impl Error {
@@ -53,3 +84,25 @@ impl Error {
 
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error as _;
+
+    #[test]
+    fn causes_are_sources_and_internal_errors_are_not_bad_input() {
+        let e = Error::Gpu(GpuError::new("lost\ndevice"));
+        assert_eq!(e.to_string(), "GPU backend");
+        assert_eq!(e.source().unwrap().to_string(), "lost device");
+        assert!(e.is_bad_input());
+        let io = std::io::Error::new(std::io::ErrorKind::PermissionDenied, "denied");
+        let w = Error::Write {
+            path: "a.svg".into(),
+            source: io,
+        };
+        assert_eq!(w.source().unwrap().to_string(), "denied");
+        assert!(!w.is_bad_input());
+        assert!(!Error::Internal("x".into()).is_bad_input());
+    }
+}

@@ -5,7 +5,8 @@
 //! centre curves, widths and opacities. Writers in [`render`] read only that.
 //!
 //! ```
-//! use fewlines::raster::{ImageOptions, draw_image};
+//! use fewlines::pipeline::draw_image;
+//! use fewlines::raster::ImageOptions;
 //! use image::{GrayImage, Luma};
 //!
 //! // A dark disk on white: its outline becomes one closed stroke.
@@ -26,6 +27,7 @@ pub mod error;
 pub mod gpu;
 pub mod guide;
 pub mod mesh;
+pub mod pipeline;
 pub mod raster;
 pub mod render;
 pub mod style;

@@ -1,36 +1,10 @@
 //! `fewlines image` as a user runs it: outputs, layers, determinism, batches
 //! and every kind of bad input.
 
+mod common;
+
+use common::{fewlines, fixture, layer_labels, s};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures")
-        .join(name)
-}
-
-fn fewlines(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fewlines"))
-        .args(args)
-        .output()
-        .expect("run fewlines")
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-/// The labels of the top-level Inkscape layers, in document order.
-fn layer_labels(svg: &str) -> Vec<String> {
-    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
-    let ink = "http://www.inkscape.org/namespaces/inkscape";
-    doc.root_element()
-        .children()
-        .filter(|n| n.attribute((ink, "groupmode")) == Some("layer"))
-        .map(|n| n.attribute((ink, "label")).unwrap_or("").to_string())
-        .collect()
-}
 
 #[test]
 fn draws_a_disk_into_a_layered_svg_that_usvg_reads() {

@@ -3,18 +3,18 @@
 //! `gpu` ends with one line and exit code 2; with an adapter `gpu` runs on
 //! it and says so in the provenance.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures/images")
-        .join(name)
+    common::fixture(&format!("images/{name}"))
 }
 
 /// Runs fewlines; `no_driver` hides every Vulkan driver from the loader.
 fn fewlines(args: &[&str], no_driver: bool) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_fewlines"));
+    let mut c = Command::new(common::BIN);
     c.arg("image").args(args);
     if no_driver {
         // Older loaders read the first, newer ones the second.

@@ -7,12 +7,13 @@
 #![cfg(feature = "gpu")]
 
 use fewlines::gpu::{AdapterPolicy, Gpu, GpuOutput};
-use fewlines::raster::backend::Backend;
+use fewlines::pipeline::backend::Backend;
+use fewlines::pipeline::ImagePipeline;
 use fewlines::raster::fields::{compute_fields, FieldParams, Fields};
 use fewlines::raster::gradient::{sobel, Gradient};
 use fewlines::raster::guidance;
 use fewlines::raster::ridge::{find_ridges, Ridges};
-use fewlines::raster::{self, load, ImageLimits, ImageOptions};
+use fewlines::raster::{load, ImageLimits};
 use kurbo::Point;
 use std::path::PathBuf;
 
@@ -214,23 +215,10 @@ fn the_same_strokes_within_one_percent() {
         let img = load::load_image(&path, &ImageLimits::default())
             .unwrap()
             .image;
-        let cpu_opts = ImageOptions::default();
-        let gpu_opts = ImageOptions {
-            backend: Backend::Gpu,
-            ..cpu_opts
-        };
-        let (lum, w, h) = (
-            load::luminance(&img),
-            img.width() as usize,
-            img.height() as usize,
-        );
-        let on_gpu = raster::run_stages(lum.clone(), w, h, &gpu_opts).unwrap();
-        assert_eq!(on_gpu.backend.used(), "gpu", "{name}");
-        let cpu = raster::drawing_from_stages(
-            &raster::run_stages(lum, w, h, &cpu_opts).unwrap(),
-            &cpu_opts,
-        );
-        let gpu = raster::drawing_from_stages(&on_gpu, &gpu_opts);
+        let mut on_gpu = ImagePipeline::new(&img, Backend::Gpu);
+        let gpu = on_gpu.drawing().unwrap();
+        assert_eq!(on_gpu.backend_report().used(), "gpu", "{name}");
+        let cpu = ImagePipeline::new(&img, Backend::Cpu).drawing().unwrap();
         let (nc, ng) = (cpu.strokes.len(), gpu.strokes.len());
         let allowed = nc / 100;
         assert!(
@@ -276,14 +264,20 @@ fn guidance_on_the_gpu_equals_guidance_on_the_cpu() {
     assert_gradients_close("guided camera.png", &grad, &out.gradient);
     assert_fields_close("guided camera.png", &cpu, &out.fields);
     // Through the library's guided run, renormalisation included.
-    let opts = ImageOptions {
-        backend: Backend::Gpu,
-        ..ImageOptions::default()
+    let img = load::load_image(&path, &ImageLimits::default())
+        .unwrap()
+        .image;
+    let guided = |backend| {
+        let mut p = ImagePipeline::new(&img, backend);
+        p.set_guidance(Some(curves.clone()));
+        p.run().unwrap();
+        p
     };
-    let g = raster::run_guided(lum.clone(), w, h, &curves, 7.0, &opts).unwrap();
-    let c = raster::run_guided(lum, w, h, &curves, 7.0, &ImageOptions::default()).unwrap();
-    assert_eq!((g.backend.used(), c.backend.used()), ("gpu", "cpu"));
-    assert_fields_close("run_guided camera.png", &c.fields, &g.fields);
+    let (g, c) = (guided(Backend::Gpu), guided(Backend::Cpu));
+    let used = |p: &ImagePipeline| p.backend_report().used();
+    assert_eq!((used(&g), used(&c)), ("gpu", "cpu"));
+    let fields = |p: &ImagePipeline| p.stages().unwrap().fields.clone();
+    assert_fields_close("guided pipeline camera.png", &fields(&c), &fields(&g));
     // The same frame again, unguided: the guidance does not stick.
     let plain = gpu
         .compute(&luminance(&path).0, w, h, &params, None, None)

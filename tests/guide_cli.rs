@@ -2,24 +2,12 @@
 //! saved by Inkscape 1.2: what the user made survives a re-run byte for
 //! byte, `--in-place` keeps a backup, `--watch` re-runs on a save.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use common::{element_text, fewlines, s, BIN, GUIDE_FIXTURE as FIXTURE, GUIDE_SOURCE as SOURCE};
+use std::path::PathBuf;
+use std::process::Command;
 use std::time::{Duration, Instant};
-
-const BIN: &str = env!("CARGO_BIN_EXE_fewlines");
-const FIXTURE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/fixtures/guide/edited-inkscape.svg"
-);
-const SOURCE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/guide/source.png");
-
-fn fewlines(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().unwrap()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// A temporary directory holding a copy of the fixture as `edited.svg`.
 fn workspace() -> (tempfile::TempDir, PathBuf) {
@@ -49,16 +37,6 @@ fn user_part(text: &str) -> String {
         out.replace_range(r, "");
     }
     out
-}
-
-fn element_text<'a>(text: &'a str, id: &str) -> &'a str {
-    let doc = roxmltree::Document::parse(text).unwrap();
-    let r = doc
-        .descendants()
-        .find(|n| n.attribute("id") == Some(id))
-        .unwrap_or_else(|| panic!("no #{id}"))
-        .range();
-    &text[r]
 }
 
 #[test]
@@ -319,4 +297,81 @@ fn image_takes_guidance_from_any_svg_on_its_pixel_grid() {
     );
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(!other.exists());
+}
+
+/// `text` as Inkscape 1.2 saves it ("Inkscape SVG"): every start tag's
+/// attributes on lines of their own, a `sodipodi:namedview`, and a new
+/// `inkscape:version` on the root, as in fixtures/guide/edited-inkscape.svg.
+fn resave_like_inkscape(text: &str) -> String {
+    let doc = roxmltree::Document::parse(text).unwrap();
+    let root = doc.root_element().range();
+    let meta = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("fewlines-provenance"))
+        .unwrap()
+        .range();
+    let mut out = text.to_string();
+    let body = &text[meta.clone()];
+    let spread = body.replacen(
+        "<metadata id=\"fewlines-provenance\">",
+        "<metadata\n     id=\"fewlines-provenance\">",
+        1,
+    );
+    out.replace_range(
+        meta,
+        &format!(
+            "<sodipodi:namedview id=\"namedview1\" pagecolor=\"#ffffff\" inkscape:zoom=\"2\"/>\n  {spread}"
+        ),
+    );
+    let open_end = text[root.clone()].find('>').unwrap() + root.start;
+    out.insert_str(
+        open_end,
+        "\n   inkscape:version=\"1.2.2 (b0a8486541, 2022-12-01)\"",
+    );
+    out
+}
+
+#[test]
+fn style_and_page_come_back_from_a_drawing_inkscape_saved() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = dir.path().join("sumi.svg");
+    let run = fewlines(&[
+        "image",
+        SOURCE,
+        "-o",
+        s(&first),
+        "--style",
+        "sumi",
+        "--page",
+        "A5",
+    ]);
+    assert!(run.status.success(), "{}", common::stderr(&run));
+    let made = std::fs::read_to_string(&first).unwrap();
+    let resaved = dir.path().join("resaved.svg");
+    std::fs::write(&resaved, resave_like_inkscape(&made)).unwrap();
+    let again = dir.path().join("again.svg");
+    // No --style, no --page: both come from the provenance.
+    let run = fewlines(&["guide", s(&resaved), "-o", s(&again)]);
+    assert!(run.status.success(), "{}", common::stderr(&run));
+    let text = std::fs::read_to_string(&again).unwrap();
+    // The same sumi strokes at the same A5 scale as the first drawing, and
+    // not the ink ones a default run gives.
+    let lines = element_text(&text, "layer-lines");
+    assert_eq!(lines, element_text(&made, "layer-lines"));
+    assert!(lines.contains("fewlines-grain"), "sumi's paper grain");
+    let ink = dir.path().join("ink.svg");
+    let run = fewlines(&["guide", s(&resaved), "-o", s(&ink), "--style", "ink"]);
+    assert!(run.status.success(), "{}", common::stderr(&run));
+    let ink = std::fs::read_to_string(&ink).unwrap();
+    assert_ne!(
+        element_text(&ink, "layer-lines"),
+        lines,
+        "--style given wins"
+    );
+    let meta = element_text(&text, "fewlines-provenance");
+    assert!(
+        meta.contains("&quot;style&quot;:&quot;sumi&quot;"),
+        "{meta}"
+    );
+    assert!(meta.contains("&quot;page&quot;:&quot;A5&quot;"), "{meta}");
 }

@@ -3,18 +3,14 @@
 //! made as `fixtures/README.md` says): each guide curve changes the lines
 //! near it, and the same document without the guides does not.
 
+mod common;
+
+use common::GUIDE_FIXTURE as FIXTURE;
 use fewlines::guide::{self, Rerun};
-use fewlines::raster::ImageOptions;
-use fewlines::render::OutputOptions;
-use fewlines::style::Style;
+use fewlines::render::OutputSettings;
 use fewlines::Drawing;
 use kurbo::{ParamCurve, Point, Shape};
 use std::path::Path;
-
-const FIXTURE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/fixtures/guide/edited-inkscape.svg"
-);
 
 fn fixture() -> String {
     std::fs::read_to_string(FIXTURE).unwrap()
@@ -24,19 +20,11 @@ fn fixture() -> String {
 /// `--keep-details` (the soft band's large feature scale would otherwise
 /// push the sharp edges under f_l, §5.2), and the default guide radius h_b.
 fn rerun(text: &str) -> Rerun {
-    guide::rerun(
-        Path::new("edited-inkscape.svg"),
-        text,
-        None,
-        &|params| {
-            assert_eq!(params.unwrap()["keep-details"], true);
-            let mut opts = ImageOptions::default();
-            opts.strokes.keep_details = true;
-            Ok((opts, opts.fields.large_kernel))
-        },
-        &OutputOptions::new(Style::default()),
-    )
-    .unwrap()
+    let edited = guide::Edited::parse(Path::new("edited-inkscape.svg"), text, None).unwrap();
+    let opts = edited.stored_options().unwrap();
+    assert!(opts.keep_details);
+    assert_eq!(opts.guide_radius_or_default(), 7.0);
+    edited.rerun(&opts, &OutputSettings::default()).unwrap()
 }
 
 /// The document with the guide curves whose ids are listed taken out.

@@ -5,21 +5,14 @@
 //! errors, and a FIFO, on which any open() for reading would block the run
 //! until the test gives up on it.
 
+mod common;
+
+use common::{s, stderr, BIN, GUIDE_FIXTURE as FIXTURE, GUIDE_SOURCE as SOURCE};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_fewlines");
-const FIXTURE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/fixtures/guide/edited-inkscape.svg"
-);
-const SOURCE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/guide/source.png");
 const MARKER: &str = "FEWLINES-SECRET-7f3a";
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 /// Runs fewlines in `dir` (so that relative links resolve to the test's
 /// files whichever base a reader used), failing the test if it has not
@@ -98,10 +91,6 @@ fn guide(st: &Setup, name: &str, text: &str, args: &[&str]) -> (PathBuf, Output)
         &[&["guide", s(&input), "-o", s(&out)], args].concat(),
     );
     (out, run)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Exit code 2, one line naming `name`, no output file.

@@ -1,6 +1,8 @@
 //! The image pipeline end to end on synthetic pictures whose answer is known.
 
-use fewlines::raster::{self, draw_image, ImageOptions};
+use fewlines::pipeline::backend::Backend;
+use fewlines::pipeline::{draw_image, ImagePipeline};
+use fewlines::raster::ImageOptions;
 use fewlines::{Drawing, LineKind};
 use image::{DynamicImage, GrayImage, Luma};
 use kurbo::{ParamCurve, Point};
@@ -47,9 +49,10 @@ fn curve_points(d: &Drawing) -> Vec<Vec<Point>> {
 #[test]
 fn a_disk_becomes_one_closed_stroke_on_its_circle() {
     let img = disk_image();
-    let opts = ImageOptions::default();
     let (w, h) = (96, 96);
-    let stages = raster::run_stages(raster::load::luminance(&img), w, h, &opts).unwrap();
+    let mut pipeline = ImagePipeline::new(&img, Backend::Cpu);
+    let drawing = pipeline.drawing().unwrap();
+    let stages = pipeline.stages().unwrap();
     let ridge_pixels: Vec<usize> = (0..w * h).filter(|&i| stages.ridges.is_ridge[i]).collect();
     assert!(
         ridge_pixels.len() > 150,
@@ -61,7 +64,6 @@ fn a_disk_becomes_one_closed_stroke_on_its_circle() {
         let r = (x - 48.0).hypot(y - 48.0);
         assert!((r - 30.0).abs() <= 1.0, "ridge pixel at radius {r}");
     }
-    let drawing = raster::drawing_from_stages(&stages, &opts);
     assert_eq!(drawing.strokes.len(), 1);
     let stroke = &drawing.strokes[0];
     assert!(stroke.closed);
@@ -142,12 +144,8 @@ fn the_blurred_half_has_higher_blurriness() {
         }
     });
     let opts = ImageOptions {
-        strokes: fewlines::raster::strokes::StrokeParams {
-            focus_low: 1.0,
-            focus_high: 1.0,
-            keep_details: true,
-            ..Default::default()
-        },
+        focus: (1.0, 1.0),
+        keep_details: true,
         ..Default::default()
     };
     let d = draw_image(&img, &opts);
@@ -210,12 +208,8 @@ fn shape_and_letters() -> DynamicImage {
 fn letters_have_lower_feature_scale_than_a_large_shape_and_detail_drops_them() {
     let img = shape_and_letters();
     let keep_all = ImageOptions {
-        strokes: fewlines::raster::strokes::StrokeParams {
-            keep_details: true,
-            focus_low: 1.0,
-            focus_high: 1.0,
-            ..Default::default()
-        },
+        keep_details: true,
+        focus: (1.0, 1.0),
         ..Default::default()
     };
     let d = draw_image(&img, &keep_all);
@@ -244,9 +238,8 @@ fn letters_have_lower_feature_scale_than_a_large_shape_and_detail_drops_them() {
     // A detail threshold between the two keeps the shape and drops the letters.
     let threshold = 0.5 * (max_letter + min_shape);
     let mut opts = keep_all;
-    opts.strokes.keep_details = false;
-    opts.strokes.detail_low = threshold;
-    opts.strokes.detail_high = threshold.max(0.7);
+    opts.keep_details = false;
+    opts.detail = (threshold, threshold.max(0.7f32));
     let d = draw_image(&img, &opts);
     assert!(d.strokes.iter().all(|s| !in_letters(&s)));
     assert!(d

@@ -1,17 +1,17 @@
 //! End-to-end checks of the mesh pipeline (issue 3) on the fixtures in
 //! `fixtures/meshes/`.
 
+mod common;
+
 use fewlines::mesh::{
     analyse, draw_mesh, load, Analysis, Estimator, GraphKind, MeshOptions, TriMesh, View,
 };
 use fewlines::{Drawing, LineKind};
 use kurbo::{ParamCurve, Point};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 fn fixture(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fixtures/meshes")
-        .join(name)
+    common::fixture(&format!("meshes/{name}"))
 }
 
 fn mesh(name: &str) -> TriMesh {

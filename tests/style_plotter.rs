@@ -36,6 +36,7 @@ fn drawing(strokes: Vec<Stroke>) -> Drawing {
             input_kind: "image".into(),
             source: "synthetic".into(),
             parameters: serde_json::Value::Null,
+            output: None,
             seed: 0,
         },
     }
@@ -114,7 +115,7 @@ fn pen_up_travel_is_small_on_a_photograph() {
     };
     let img = image::open(&path).unwrap();
     let img = img.resize_exact(512, 512, image::imageops::FilterType::Triangle);
-    let d = fewlines::raster::draw_image(&img, &fewlines::raster::ImageOptions::default());
+    let d = fewlines::pipeline::draw_image(&img, &fewlines::raster::ImageOptions::default());
     let (_, report) = encode(&d, Format::Svg, &options("pen")).unwrap();
     let s = report.plot.unwrap();
     let ratio = s.pen_up / s.pen_down;

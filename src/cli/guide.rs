@@ -2,20 +2,13 @@
 //! the user drew in its `guidance` layer (image paper §6), keeping every
 //! other part of the document as it was; `--watch` re-runs on every save.
 
-use super::image::PipelineArgs;
+use super::output::OutputArgs;
+use super::pipeline_args::PipelineArgs;
 use super::UsageError;
 use anyhow::Result;
-use clap::parser::ValueSource;
-use clap::{Args, CommandFactory};
-use fewlines::guide::{self, read};
-use fewlines::raster::{ImageOptions, Stages};
-use fewlines::render::{
-    encode, write_atomic, write_drawing_with, Format, OutputOptions, WriteReport,
-};
-use fewlines::{Drawing, Error};
-use kurbo::Point;
-use serde_json::Value;
-use std::collections::HashSet;
+use clap::Args;
+use fewlines::guide::{read, Edited};
+use fewlines::render::write_atomic;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime};
 
@@ -52,112 +45,16 @@ pub struct GuideArgs {
     pub pipeline: PipelineArgs,
     /// Style and physical size of the new layers.
     #[command(flatten)]
-    pub out: super::output::OutputArgs,
-}
-
-impl PipelineArgs {
-    /// The guidance kernel radius: `--guide-radius`, or h_b.
-    pub fn guide_radius(&self, opts: &ImageOptions) -> Result<f32> {
-        let r = self.guide_radius.unwrap_or(opts.fields.large_kernel);
-        if r.is_finite() && (1.0..=64.0).contains(&r) {
-            Ok(r)
-        } else {
-            Err(UsageError("--guide-radius must lie in [1, 64]".into()).into())
-        }
-    }
-
-    /// These arguments with every one that was not `explicit` (given on the
-    /// command line) taken from the stored `params` of a drawing.
-    pub fn merged(
-        &self,
-        params: Option<&Value>,
-        explicit: &HashSet<String>,
-        file: &Path,
-    ) -> Result<PipelineArgs, Error> {
-        let mut a = self.clone();
-        let Some(params) = params else {
-            return Ok(a);
-        };
-        let take = |id: &str| !explicit.contains(id);
-        let bad =
-            |key: &str| Error::bad_input(file, format!("stored parameter \"{key}\" is not valid"));
-        let num = |key: &str| -> Result<Option<f32>, Error> {
-            match params.get(key) {
-                None | Some(Value::Null) => Ok(None),
-                Some(v) => v.as_f64().map(|x| Some(x as f32)).ok_or_else(|| bad(key)),
-            }
-        };
-        let pair = |key: &str| -> Result<Option<(f32, f32)>, Error> {
-            match params.get(key) {
-                None | Some(Value::Null) => Ok(None),
-                Some(Value::Array(v)) if v.len() == 2 => match (v[0].as_f64(), v[1].as_f64()) {
-                    (Some(x), Some(y)) => Ok(Some((x as f32, y as f32))),
-                    _ => Err(bad(key)),
-                },
-                Some(_) => Err(bad(key)),
-            }
-        };
-        let flag = |key: &str| -> Result<Option<bool>, Error> {
-            match params.get(key) {
-                None | Some(Value::Null) => Ok(None),
-                Some(v) => v.as_bool().map(Some).ok_or_else(|| bad(key)),
-            }
-        };
-        macro_rules! set {
-            ($field:ident, $key:literal, $get:ident) => {
-                if take(stringify!($field)) {
-                    if let Some(v) = $get($key)? {
-                        a.$field = v;
-                    }
-                }
-            };
-        }
-        set!(small_kernel, "small-kernel", num);
-        set!(large_kernel, "large-kernel", num);
-        set!(ridge_high, "ridge-high", num);
-        set!(ridge_low, "ridge-low", num);
-        set!(min_length, "min-length", num);
-        set!(detail, "detail", pair);
-        set!(focus, "focus", pair);
-        set!(line_width, "line-width", pair);
-        set!(keep_details, "keep-details", flag);
-        if take("no_branches") {
-            if let Some(b) = flag("branches")? {
-                a.no_branches = !b;
-            }
-        }
-        if take("guide_radius") {
-            if let Some(r) = num("guide-radius")? {
-                a.guide_radius = Some(r);
-            }
-        }
-        Ok(a)
-    }
-}
-
-/// The ids of the `guide` arguments given on this process's command line
-/// (clap's derive does not tell a default from a value given).
-fn explicit_arguments() -> HashSet<String> {
-    let Ok(m) = super::Cli::command().try_get_matches_from(std::env::args_os()) else {
-        return HashSet::new();
-    };
-    let Some(("guide", sub)) = m.subcommand() else {
-        return HashSet::new();
-    };
-    sub.ids()
-        .filter(|id| sub.value_source(id.as_str()) == Some(ValueSource::CommandLine))
-        .map(|id| id.to_string())
-        .collect()
+    pub out: OutputArgs,
 }
 
 /// Runs `fewlines guide`.
 pub fn run(args: &GuideArgs) -> Result<()> {
     let output = target(args)?;
-    let explicit = explicit_arguments();
     if !args.watch {
-        return once(args, &output, &explicit);
+        return once(args, &output);
     }
-    watch(args, &output, &explicit)
+    watch(args, &output)
 }
 
 /// The output path, checked: SVG, and the input itself only with --in-place.
@@ -206,27 +103,14 @@ fn same_file(a: &Path, b: &Path) -> bool {
         || matches!((std::fs::canonicalize(a), std::fs::canonicalize(b)), (Ok(x), Ok(y)) if x == y)
 }
 
-/// One re-run: read, guide, splice, write (the backup first with --in-place).
-fn once(args: &GuideArgs, output: &Path, explicit: &HashSet<String>) -> Result<()> {
+/// One re-run: read, lay the options given over the stored ones, guide,
+/// splice, write (the backup first with --in-place).
+fn once(args: &GuideArgs, output: &Path) -> Result<()> {
     let text = read::read_text(&args.input)?;
-    let choose = |params: Option<&Value>| -> fewlines::Result<(ImageOptions, f32)> {
-        let merged = args.pipeline.merged(params, explicit, &args.input)?;
-        let opts = merged
-            .options()
-            .map_err(|e| Error::BadParameter(super::one_line(&e)))?;
-        let radius = merged
-            .guide_radius(&opts)
-            .map_err(|e| Error::BadParameter(super::one_line(&e)))?;
-        Ok((opts, radius))
-    };
-    let writing = args.out.options()?;
-    let result = guide::rerun(
-        &args.input,
-        &text,
-        args.source.as_deref(),
-        &choose,
-        &writing,
-    )?;
+    let edited = Edited::parse(&args.input, &text, args.source.as_deref())?;
+    let options = args.pipeline.overlay(edited.stored_options()?);
+    let writing = args.out.overlay(edited.stored_output());
+    let result = edited.rerun(&options, &writing)?;
     for w in &result.warnings {
         eprintln!("fewlines: warning: {w}");
     }
@@ -254,11 +138,11 @@ fn stamp(path: &Path) -> Option<(SystemTime, u64)> {
 /// Re-runs whenever the input changes: polls its stamp every [`POLL`]
 /// (sleeping in between, so no core spins) and waits until it has been
 /// still for [`DEBOUNCE`]. A failed run is reported and the watch goes on.
-fn watch(args: &GuideArgs, output: &Path, explicit: &HashSet<String>) -> Result<()> {
+fn watch(args: &GuideArgs, output: &Path) -> Result<()> {
     let mut runs = 0u64;
     let mut last = stamp(&args.input);
     loop {
-        let result = once(args, output, explicit);
+        let result = once(args, output);
         runs += 1;
         if args.watch_iterations.is_some_and(|n| runs >= n) {
             return result;
@@ -287,36 +171,4 @@ fn watch(args: &GuideArgs, output: &Path, explicit: &HashSet<String>) -> Result<
             break;
         }
     }
-}
-
-/// `fewlines image IN --guide GUIDE.svg`: the image drawn with the guidance
-/// curves of GUIDE.svg, and those curves; warnings are printed.
-pub fn draw_with_guide(
-    input: &Path,
-    guide_svg: &Path,
-    opts: &ImageOptions,
-    radius: f32,
-) -> Result<(Drawing, Stages, Vec<Vec<Point>>)> {
-    let (drawing, stages, guidance) = guide::draw_guided_file(input, guide_svg, opts, radius)?;
-    for w in &guidance.warnings {
-        eprintln!("fewlines: warning: {w}");
-    }
-    Ok((drawing, stages, guidance.curves))
-}
-
-/// Writes `drawing` like `fewlines image` does; an SVG gets `guides` in its
-/// guidance layer, so that `fewlines guide` on it re-runs with them.
-pub fn write_with_guides(
-    drawing: &Drawing,
-    path: &Path,
-    options: &OutputOptions,
-    guides: &[Vec<Point>],
-) -> Result<WriteReport> {
-    if guides.is_empty() || Format::from_path(path)? != Format::Svg {
-        return Ok(write_drawing_with(drawing, path, options)?);
-    }
-    let (bytes, report) = encode(drawing, Format::Svg, options)?;
-    let text = String::from_utf8_lossy(&bytes);
-    write_atomic(path, guide::splice::with_guides(&text, guides).as_bytes())?;
-    Ok(report)
 }

@@ -1,12 +1,18 @@
 //! `fewlines image IN... -o OUT`: photographs into line drawings, one or a
 //! batch in parallel.
 
+use super::output::OutputArgs;
+use super::pipeline_args::PipelineArgs;
 use super::UsageError;
 use anyhow::Result;
 use clap::Args;
-use fewlines::raster::backend::Backend;
-use fewlines::raster::{debug::write_debug_images, draw_image_file, ImageOptions};
-use fewlines::render::{Format, OutputOptions};
+use fewlines::guide::{self, splice};
+use fewlines::pipeline::ImagePipeline;
+use fewlines::raster::{debug::write_debug_images, ImageOptions};
+use fewlines::render::{encode, write_atomic, Format, OutputOptions, OutputSettings};
+use fewlines::render::{write_drawing_with, WriteReport};
+use fewlines::Drawing;
+use kurbo::Point;
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -25,7 +31,7 @@ pub struct ImageArgs {
     pub format: String,
     /// Style, physical size and resolution of the output.
     #[command(flatten)]
-    pub out: super::output::OutputArgs,
+    pub out: OutputArgs,
     /// Guide the lines with the curves drawn in this SVG's `guidance` layer
     /// (its viewBox must be the image's pixel grid; §6).
     #[arg(long, value_name = "GUIDE.svg")]
@@ -39,117 +45,18 @@ pub struct ImageArgs {
     pub debug_dir: Option<PathBuf>,
 }
 
-/// The image pipeline's options, shared by `fewlines image` and `fewlines guide`.
-#[derive(Args, Debug, Clone)]
-pub struct PipelineArgs {
-    /// h_d: radius in pixels of the small kernel (§4.3).
-    #[arg(long, default_value_t = 3.0, value_name = "PX")]
-    pub small_kernel: f32,
-    /// h_b: radius in pixels of the large kernel (§4.3); also the gap-bridging radius.
-    #[arg(long, default_value_t = 7.0, value_name = "PX")]
-    pub large_kernel: f32,
-    /// T_h: likelihood a ridge pixel needs to seed a stroke (§4.2.1).
-    #[arg(long, default_value_t = 0.1, value_name = "T_H")]
-    pub ridge_high: f32,
-    /// T_l: tracing stops at ridge pixels at or below this likelihood (§4.2.1).
-    #[arg(long, default_value_t = 0.0, value_name = "T_L")]
-    pub ridge_low: f32,
-    /// T_c: strokes shorter than this many pixels are removed (§8).
-    #[arg(long, default_value_t = 12.0, value_name = "PX")]
-    pub min_length: f32,
-    /// f_l,f_h: feature-scale thresholds; below f_l a stroke is omitted, at f_h it gets the maximum width (§5.2).
-    #[arg(long, default_value = "0.45,0.7", value_name = "F_L,F_H", value_parser = pair)]
-    pub detail: (f32, f32),
-    /// b_l,b_h: blurriness thresholds; below b_l a stroke is opaque, at b_h transparent (§5.3).
-    #[arg(long, default_value = "0.2,0.6", value_name = "B_L,B_H", value_parser = pair)]
-    pub focus: (f32, f32),
-    /// Stroke width in pixels at f_l and at f_h.
-    #[arg(long, default_value = "0.6,2.5", value_name = "MIN,MAX", value_parser = pair)]
-    pub line_width: (f32, f32),
-    /// Draw strokes below f_l at the minimum width instead of omitting them (§5.2).
-    #[arg(long)]
-    pub keep_details: bool,
-    /// One stroke per cluster, as in the paper (by default what is left of a
-    /// cluster after its main stroke becomes strokes too).
-    #[arg(long)]
-    pub no_branches: bool,
-    /// Largest image accepted, in pixels.
-    #[arg(long, default_value_t = 100_000_000, value_name = "N")]
-    pub max_pixels: u64,
-    /// Where the gradient, fields and ridges are computed: auto (a hardware
-    /// GPU if there is one, else the CPU), gpu (any adapter, software ones
-    /// included; an error if none works) or cpu.
-    #[arg(long, default_value = "auto", value_name = "auto|gpu|cpu")]
-    pub backend: Backend,
-    /// Radius in pixels of the guidance weights around each guidance curve
-    /// (§6, eqs. (12)–(13); default h_b).
-    #[arg(long, value_name = "PX")]
-    pub guide_radius: Option<f32>,
-}
-
-/// Parses "A,B" into two numbers.
-fn pair(text: &str) -> Result<(f32, f32), String> {
-    let (a, b) = text
-        .split_once(',')
-        .ok_or_else(|| format!("expected two numbers A,B, got '{text}'"))?;
-    let parse = |s: &str| {
-        s.trim()
-            .parse::<f32>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("'{s}' is not a number"))
-    };
-    Ok((parse(a)?, parse(b)?))
-}
-
-impl PipelineArgs {
-    /// The library options these arguments ask for, checked.
-    pub fn options(&self) -> Result<ImageOptions> {
-        let mut o = ImageOptions::default();
-        let check = |ok: bool, what: &str| -> Result<()> {
-            if ok {
-                Ok(())
-            } else {
-                Err(UsageError(what.to_string()).into())
-            }
-        };
-        check(
-            self.small_kernel >= 1.0 && self.small_kernel <= 32.0,
-            "--small-kernel must lie in [1, 32]",
-        )?;
-        check(
-            self.large_kernel >= self.small_kernel && self.large_kernel <= 64.0,
-            "--large-kernel must lie in [--small-kernel, 64]",
-        )?;
-        check(self.detail.0 <= self.detail.1, "--detail needs f_l ≤ f_h")?;
-        check(self.focus.0 <= self.focus.1, "--focus needs b_l ≤ b_h")?;
-        check(
-            self.line_width.0 >= 0.0 && self.line_width.0 <= self.line_width.1,
-            "--line-width needs 0 ≤ MIN ≤ MAX",
-        )?;
-        check(self.min_length >= 0.0, "--min-length must not be negative")?;
-        o.fields.small_kernel = self.small_kernel;
-        o.fields.large_kernel = self.large_kernel;
-        o.ridge_high = self.ridge_high;
-        o.ridge_low = self.ridge_low;
-        o.strokes.min_length = self.min_length;
-        (o.strokes.detail_low, o.strokes.detail_high) = self.detail;
-        (o.strokes.focus_low, o.strokes.focus_high) = self.focus;
-        (o.strokes.min_width, o.strokes.max_width) = self.line_width;
-        o.strokes.keep_details = self.keep_details;
-        o.branches = !self.no_branches;
-        o.limits.max_pixels = self.max_pixels;
-        o.backend = self.backend;
-        Ok(o)
-    }
-}
-
 /// Runs `fewlines image`.
 pub fn run(args: &ImageArgs) -> Result<()> {
-    let opts = args.pipeline.options()?;
-    let radius = args.pipeline.guide_radius(&opts)?;
-    let guide = args.guide.as_deref().map(|g| (g, radius));
-    let writing = args.out.options()?;
+    let opts = args.pipeline.overlay(ImageOptions::default());
+    opts.validate()?;
+    let settings = args.out.settings();
+    let writing = OutputArgs::resolve(&settings)?;
+    let guide = args.guide.as_deref();
+    let writer = Out {
+        args: &args.out,
+        settings: &settings,
+        options: &writing,
+    };
     let batch = args.inputs.len() > 1 || is_dir_target(&args.output);
     if !batch {
         Format::from_path(&args.output)?;
@@ -159,7 +66,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
             &args.output,
             &opts,
             args.debug_dir.as_deref(),
-            (&args.out, &writing),
+            &writer,
             guide,
         );
     }
@@ -203,14 +110,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
                 .debug_dir
                 .as_ref()
                 .map(|d| d.join(input.file_stem().unwrap_or_default()));
-            let result = draw_one(
-                input,
-                out,
-                &opts,
-                debug.as_deref(),
-                (&args.out, &writing),
-                guide,
-            );
+            let result = draw_one(input, out, &opts, debug.as_deref(), &writer, guide);
             if let Some(bar) = &bar {
                 bar.inc(1);
                 bar.set_message(input.display().to_string());
@@ -242,33 +142,71 @@ pub fn run(args: &ImageArgs) -> Result<()> {
     }
 }
 
+/// How the outputs are written: the arguments (for `--pen-stats`), the
+/// settings record (stored in the provenance) and what it resolved to.
+struct Out<'a> {
+    args: &'a OutputArgs,
+    settings: &'a OutputSettings,
+    options: &'a OutputOptions,
+}
+
+/// Draws one input through the staged pipeline, guided by the curves of
+/// `guide` where given, and writes it.
 fn draw_one(
     input: &Path,
     output: &Path,
     opts: &ImageOptions,
     debug: Option<&Path>,
-    (out_args, out): (&super::output::OutputArgs, &OutputOptions),
-    guide: Option<(&Path, f32)>,
+    out: &Out,
+    guide: Option<&Path>,
 ) -> Result<()> {
-    let (drawing, stages, guides) = match guide {
-        Some((g, radius)) => super::guide::draw_with_guide(input, g, opts, radius)?,
-        None => {
-            let (drawing, stages) = draw_image_file(input, opts)?;
-            (drawing, stages, Vec::new())
+    let mut pipeline = ImagePipeline::open(input, opts.clone())?;
+    let mut curves = Vec::new();
+    if let Some(g) = guide {
+        let (w, h) = pipeline.size();
+        let guidance = guide::read_guidance_file(g, w as u32, h as u32)?;
+        for w in &guidance.warnings {
+            eprintln!("fewlines: warning: {w}");
         }
-    };
-    if let Some(w) = stages.backend.warning().filter(|_| guide.is_none()) {
+        curves = guidance.curves;
+        pipeline.set_guidance(Some(curves.clone()));
+    }
+    let mut drawing = pipeline.drawing()?;
+    if let Some(w) = pipeline.backend_report().warning() {
         // Once a process: a batch falls back for the same reason each time.
-        // (A guided run warns with the guidance's warnings.)
         static WARNED: std::sync::Once = std::sync::Once::new();
         WARNED.call_once(|| eprintln!("fewlines: warning: {w}"));
     }
     if let Some(dir) = debug {
-        write_debug_images(&stages, dir)?;
+        if let Some(stages) = pipeline.stages() {
+            write_debug_images(&stages, dir)?;
+        }
     }
-    let report = super::guide::write_with_guides(&drawing, output, out, &guides)?;
-    out_args.report(output, &report, out.placement(&drawing)?.mm_per_px);
+    if let Some(g) = guide {
+        drawing.provenance.parameters["guide"] = g.display().to_string().into();
+    }
+    drawing.provenance.output = Some(out.settings.clone());
+    let report = write_with_guides(&drawing, output, out.options, &curves)?;
+    out.args
+        .report(output, &report, out.options.placement(&drawing)?.mm_per_px);
     Ok(())
+}
+
+/// Writes `drawing` in the format `path` names; an SVG gets `guides` in its
+/// guidance layer, so that `fewlines guide` on it re-runs with them.
+fn write_with_guides(
+    drawing: &Drawing,
+    path: &Path,
+    options: &OutputOptions,
+    guides: &[Vec<Point>],
+) -> Result<WriteReport> {
+    if guides.is_empty() || Format::from_path(path)? != Format::Svg {
+        return Ok(write_drawing_with(drawing, path, options)?);
+    }
+    let (bytes, report) = encode(drawing, Format::Svg, options)?;
+    let text = String::from_utf8_lossy(&bytes);
+    write_atomic(path, splice::with_guides(&text, guides).as_bytes())?;
+    Ok(report)
 }
 
 fn is_dir_target(path: &Path) -> bool {

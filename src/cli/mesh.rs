@@ -186,8 +186,10 @@ impl MeshArgs {
 /// Runs `fewlines mesh`: draws the mesh, reports warnings (and `--stats`) on
 /// stderr, and writes the drawing atomically.
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
-    let out = args.out.options()?;
-    let result = draw_mesh(&args.input, &args.options())?;
+    let settings = args.out.settings();
+    let out = super::output::OutputArgs::resolve(&settings)?;
+    let mut result = draw_mesh(&args.input, &args.options())?;
+    result.drawing.provenance.output = Some(settings);
     for w in &result.warnings {
         eprintln!("warning: {}: {w}", args.input.display());
     }

@@ -5,6 +5,7 @@ pub mod guide;
 pub mod image;
 pub mod mesh;
 pub mod output;
+pub mod pipeline_args;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -1,18 +1,19 @@
 //! Output options shared by `fewlines image` and `fewlines mesh`: style,
 //! physical size, colour model, plotter mode and raster resolution.
 
-use super::UsageError;
 use anyhow::Result;
-use fewlines::render::{OutputOptions, PhysicalSize, WriteReport};
+use fewlines::render::{OutputOptions, OutputSettings, WriteReport};
 use std::path::Path;
 
-/// How the drawing is written (flattened into the drawing commands).
-#[derive(clap::Args, Debug, Clone)]
+/// How the drawing is written (flattened into the drawing commands). Each
+/// option is laid over a record ([`OutputArgs::overlay`]): the defaults of
+/// `fewlines::render::OutputSettings`, or for `guide` the stored ones.
+#[derive(clap::Args, Debug, Clone, Default)]
 pub struct OutputArgs {
     /// Style: a preset (ink, pastel, crayon, sumi, technical, pen; see
     /// `fewlines styles`) or a .toml style file.
-    #[arg(long, default_value = "ink", value_name = "NAME|FILE")]
-    pub style: String,
+    #[arg(long, value_name = "NAME|FILE")]
+    pub style: Option<String>,
     /// Page size: A4, A3, A5, letter or WxHmm; the drawing is fitted inside
     /// --margin (PDF), and the SVG gets the page size in mm.
     #[arg(long, value_name = "SIZE", conflicts_with = "width")]
@@ -22,8 +23,8 @@ pub struct OutputArgs {
     #[arg(long, value_name = "LENGTH")]
     pub width: Option<String>,
     /// Margin in mm around a drawing fitted on --page.
-    #[arg(long, default_value_t = 10.0, value_name = "MM")]
-    pub margin: f64,
+    #[arg(long, value_name = "MM")]
+    pub margin: Option<f64>,
     /// PDF colours in CMYK, black and greys as K only.
     #[arg(long)]
     pub cmyk: bool,
@@ -43,38 +44,38 @@ pub struct OutputArgs {
 }
 
 impl OutputArgs {
-    /// The library's output options, checked.
-    pub fn options(&self) -> Result<OutputOptions> {
-        let style = fewlines::style::load(&self.style)?;
-        let size = match (&self.page, &self.width) {
-            (Some(p), _) => PhysicalSize::parse_page(p)?,
-            (None, Some(w)) => PhysicalSize::parse_width(w)?,
-            (None, None) => PhysicalSize::Pixels,
-        };
-        if !(self.margin.is_finite() && (0.0..=1000.0).contains(&self.margin)) {
-            return Err(UsageError("--margin must lie in [0, 1000] mm".into()).into());
+    /// `base` with every option given here put in its place. `--page` and
+    /// `--width` replace the size together, as `--scale` and `--dpi` do the
+    /// resolution.
+    pub fn overlay(&self, base: OutputSettings) -> OutputSettings {
+        let mut o = base;
+        if let Some(s) = &self.style {
+            o.style = s.clone();
         }
-        if self
-            .scale
-            .is_some_and(|s| !(s.is_finite() && s > 0.0 && s <= 64.0))
-        {
-            return Err(UsageError("--scale must lie in (0, 64]".into()).into());
+        if self.page.is_some() || self.width.is_some() {
+            o.page = self.page.clone();
+            o.width = self.width.clone();
         }
-        if self
-            .dpi
-            .is_some_and(|d| !(d.is_finite() && d > 0.0 && d <= 9600.0))
-        {
-            return Err(UsageError("--dpi must lie in (0, 9600]".into()).into());
+        if let Some(m) = self.margin {
+            o.margin = m;
         }
-        Ok(OutputOptions {
-            style,
-            size,
-            margin: self.margin,
-            cmyk: self.cmyk,
-            plotter: self.plotter,
-            scale: self.scale,
-            dpi: self.dpi,
-        })
+        o.cmyk |= self.cmyk;
+        o.plotter |= self.plotter;
+        if self.scale.is_some() || self.dpi.is_some() {
+            o.scale = self.scale;
+            o.dpi = self.dpi;
+        }
+        o
+    }
+
+    /// The settings these arguments ask for over the defaults.
+    pub fn settings(&self) -> OutputSettings {
+        self.overlay(OutputSettings::default())
+    }
+
+    /// What the writers read for `settings`, checked.
+    pub fn resolve(settings: &OutputSettings) -> Result<OutputOptions> {
+        Ok(OutputOptions::resolve(settings)?)
     }
 
     /// Prints what `--pen-stats` asks for about the file just written.
@@ -113,6 +114,7 @@ pub fn list_styles() -> Result<()> {
 mod tests {
     use super::*;
     use clap::Parser;
+    use fewlines::render::PhysicalSize;
 
     #[derive(clap::Parser)]
     struct Probe {
@@ -123,11 +125,23 @@ mod tests {
     #[test]
     fn options_parse_sizes_and_styles() {
         let p = Probe::parse_from(["x", "--style", "technical", "--page", "a4", "--cmyk"]);
-        let o = p.out.options().unwrap();
+        let o = OutputArgs::resolve(&p.out.settings()).unwrap();
         assert_eq!(o.size, PhysicalSize::Page(210.0, 297.0));
         assert!(o.cmyk && o.style.name == "technical");
         let p = Probe::parse_from(["x", "--style", "nonesuch"]);
-        assert!(p.out.options().is_err());
+        assert!(OutputArgs::resolve(&p.out.settings()).is_err());
         assert!(Probe::try_parse_from(["x", "--page", "a4", "--width", "1mm"]).is_err());
+        // A stored page gives way to a --width given now; the style stays.
+        let stored = OutputSettings {
+            style: "sumi".into(),
+            page: Some("A5".into()),
+            ..OutputSettings::default()
+        };
+        let p = Probe::parse_from(["x", "--width", "80mm"]);
+        let o = p.out.overlay(stored);
+        assert_eq!(
+            (o.page, o.width.as_deref(), o.style.as_str()),
+            (None, Some("80mm"), "sumi")
+        );
     }
 }

@@ -16,11 +16,25 @@
 pub mod layout;
 mod run;
 
-pub use crate::raster::backend::GpuOutput;
+pub use crate::error::GpuError;
 pub use run::Frame;
 
+use crate::raster::fields::Fields;
+use crate::raster::gradient::Gradient;
+use crate::raster::ridge::Ridges;
 use std::sync::{Arc, Mutex, OnceLock};
 use wgpu::{Adapter, AdapterInfo, DeviceType};
+
+/// What the GPU stage reads back.
+#[derive(Clone, Debug)]
+pub struct GpuOutput {
+    /// The (possibly guided) gradient.
+    pub gradient: Gradient,
+    /// The normalised fields and the fitting errors.
+    pub fields: Fields,
+    /// The ridges of the likelihood, where asked for.
+    pub ridges: Option<Ridges>,
+}
 
 /// Which adapters may be used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -32,27 +46,6 @@ pub enum AdapterPolicy {
     /// Any adapter, a hardware one first, else a software one
     /// (`AdapterInfo::device_type == Cpu`): what `--backend gpu` uses.
     Any,
-}
-
-/// Why the GPU could not do the work. The message is one line.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{message}")]
-pub struct GpuError {
-    /// What went wrong, one line.
-    pub message: String,
-    /// True when the only adapters are software ones and the policy was
-    /// [`AdapterPolicy::HardwareOnly`]: the expected case on a machine
-    /// without a GPU, not a failure.
-    pub software_only: bool,
-}
-
-impl GpuError {
-    fn new(text: impl Into<String>) -> GpuError {
-        GpuError {
-            message: text.into().replace('\n', " "),
-            software_only: false,
-        }
-    }
 }
 
 /// A device, its queue and the compiled pipelines, ready for frames.

@@ -2,7 +2,7 @@
 //! nothing outside the file loaded), the provenance and the embedded source
 //! that fewlines wrote, and the viewBox.
 
-use crate::{Error, Result};
+use crate::{Error, Provenance, Result};
 use base64::Engine;
 use std::path::Path;
 
@@ -102,9 +102,10 @@ pub fn by_id<'a, 'i>(
         .find(|n| n.is_element() && n.attribute("id") == Some(id))
 }
 
-/// The provenance JSON fewlines wrote into `<metadata id="fewlines-provenance">`,
-/// `Ok(None)` when there is none, and an error when it is there but broken.
-pub fn provenance(path: &Path, doc: &roxmltree::Document) -> Result<Option<serde_json::Value>> {
+/// The provenance fewlines wrote as JSON into `<metadata
+/// id="fewlines-provenance">`, read with serde; `Ok(None)` when there is
+/// none, and an error when it is there but broken.
+pub fn provenance(path: &Path, doc: &roxmltree::Document) -> Result<Option<Provenance>> {
     let Some(meta) = by_id(doc, PROVENANCE_ID) else {
         return Ok(None);
     };
@@ -125,7 +126,9 @@ pub fn provenance(path: &Path, doc: &roxmltree::Document) -> Result<Option<serde
             "the provenance metadata is not a JSON object",
         ));
     }
-    Ok(Some(value))
+    serde_json::from_value(value)
+        .map(Some)
+        .map_err(|e| Error::bad_input(path, format!("the provenance metadata is not valid: {e}")))
 }
 
 /// The bytes of the source image embedded as a `data:` URL in
@@ -258,7 +261,8 @@ mod tests {
         );
         let doc = parse(p, &text).unwrap();
         let prov = provenance(p, &doc).unwrap().unwrap();
-        assert_eq!(prov["seed"], 0);
+        assert_eq!(prov.seed, 0);
+        assert!(prov.output.is_none());
         assert_eq!(embedded_source(p, &doc).unwrap().unwrap(), b"hello");
         assert!(check_grid(p, &doc, 8, 6).is_ok());
         let err = check_grid(p, &doc, 16, 12).unwrap_err().to_string();

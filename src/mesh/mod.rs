@@ -380,6 +380,7 @@ pub fn render(
         input_kind: "mesh".into(),
         source: name.into(),
         parameters: parameters(opts, &a, w_ref),
+        output: None,
         seed: opts.seed,
     };
     MeshResult {

@@ -9,28 +9,33 @@
 //! sharp corners gives strokes that each follow one edge and are judged on
 //! their own.
 
-use super::extract::PixelPath;
-
 /// Half-width, in path points, of the window over which turning is measured.
 const WINDOW: usize = 4;
 
-/// Splits `path` (its `points`, one per pixel) at every point where the
-/// direction turns by more than `max_turn_deg` between the `WINDOW` points
-/// before and after it (a local maximum of the turn). A closed path with a
-/// corner becomes open pieces starting and ending at corners. Pieces share
-/// their corner point.
-pub fn split_at_corners(
-    path: &PixelPath,
-    points: &[[f32; 2]],
-    max_turn_deg: f32,
-) -> Vec<PixelPath> {
+/// One piece of a path cut at its corners: the points `from..=to`, running
+/// on past the end of a closed path to its start when `to < from`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Piece {
+    /// Index of the piece's first point.
+    pub from: usize,
+    /// Index of the piece's last point.
+    pub to: usize,
+}
+
+/// Where a path (its `points`, one per pixel; `closed` for a loop) is cut:
+/// at every point where the direction turns by more than `max_turn_deg`
+/// between the `WINDOW` points before and after it (a local maximum of the
+/// turn). `None` when the path stays whole. A closed path with a corner
+/// becomes open pieces starting and ending at corners. Pieces share their
+/// corner point. The caller cuts (see [`super::extract`]).
+pub fn corner_pieces(points: &[[f32; 2]], closed: bool, max_turn_deg: f32) -> Option<Vec<Piece>> {
     let n = points.len();
     if max_turn_deg >= 180.0 || n < 2 * WINDOW + 2 {
-        return vec![path.clone()];
+        return None;
     }
     let cos_max = max_turn_deg.to_radians().cos();
     let at = |i: isize| -> Option<[f32; 2]> {
-        if path.closed {
+        if closed {
             Some(points[i.rem_euclid(n as isize) as usize])
         } else if i >= 0 && (i as usize) < n {
             Some(points[i as usize])
@@ -62,65 +67,50 @@ pub fn split_at_corners(
         (1..=WINDOW as isize).all(|d| {
             let before = (i as isize - d).rem_euclid(n as isize) as usize;
             let after = (i as isize + d).rem_euclid(n as isize) as usize;
-            let open_skip = |j: isize| !path.closed && (j < 0 || j >= n as isize);
+            let open_skip = |j: isize| !closed && (j < 0 || j >= n as isize);
             (open_skip(i as isize - d) || turn[i] < turn[before])
                 && (open_skip(i as isize + d) || turn[i] <= turn[after])
         })
     };
     let corners: Vec<usize> = (0..n).filter(|&i| is_corner(i)).collect();
     if corners.is_empty() {
-        return vec![path.clone()];
+        return None;
     }
-    let piece = |from: usize, to: usize| -> PixelPath {
-        let pixels = if to >= from {
-            path.pixels[from..=to].to_vec()
-        } else {
-            path.pixels[from..]
-                .iter()
-                .chain(&path.pixels[..=to])
-                .copied()
-                .collect()
-        };
-        PixelPath {
-            pixels,
-            closed: false,
-        }
-    };
     let mut out = Vec::with_capacity(corners.len() + 1);
-    if path.closed {
+    if closed {
         for (k, &c) in corners.iter().enumerate() {
-            out.push(piece(c, corners[(k + 1) % corners.len()]));
+            out.push(Piece {
+                from: c,
+                to: corners[(k + 1) % corners.len()],
+            });
         }
     } else {
         let mut start = 0;
         for &c in &corners {
-            out.push(piece(start, c));
+            out.push(Piece { from: start, to: c });
             start = c;
         }
-        out.push(piece(start, n - 1));
+        out.push(Piece {
+            from: start,
+            to: n - 1,
+        });
     }
-    out
+    Some(out)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn path_of(points: &[[f32; 2]], closed: bool) -> PixelPath {
-        PixelPath {
-            pixels: (0..points.len()).collect(),
-            closed,
-        }
-    }
-
     #[test]
     fn an_l_shape_splits_at_its_corner_only() {
         let mut pts: Vec<[f32; 2]> = (0..20).map(|x| [x as f32, 0.0]).collect();
         pts.extend((1..20).map(|y| [19.0, y as f32]));
-        let pieces = split_at_corners(&path_of(&pts, false), &pts, 60.0);
-        assert_eq!(pieces.len(), 2);
-        assert_eq!(*pieces[0].pixels.last().unwrap(), 19);
-        assert_eq!(pieces[1].pixels[0], 19);
+        let pieces = corner_pieces(&pts, false, 60.0).unwrap();
+        assert_eq!(
+            pieces,
+            vec![Piece { from: 0, to: 19 }, Piece { from: 19, to: 38 }]
+        );
     }
 
     #[test]
@@ -131,10 +121,7 @@ mod tests {
                 [30.0 * a.cos(), 30.0 * a.sin()]
             })
             .collect();
-        assert_eq!(
-            split_at_corners(&path_of(&circle, true), &circle, 60.0).len(),
-            1
-        );
+        assert_eq!(corner_pieces(&circle, true, 60.0), None);
         let mut square = Vec::new();
         for k in 0..20 {
             square.push([k as f32, 0.0]);
@@ -148,12 +135,11 @@ mod tests {
         for k in 0..20 {
             square.push([0.0, 20.0 - k as f32]);
         }
-        let pieces = split_at_corners(&path_of(&square, true), &square, 60.0);
+        let pieces = corner_pieces(&square, true, 60.0).unwrap();
         assert_eq!(pieces.len(), 4);
-        assert!(pieces.iter().all(|p| !p.closed));
-        assert_eq!(
-            split_at_corners(&path_of(&square, true), &square, 180.0).len(),
-            1
-        );
+        // The last piece runs past the end of the loop to the first corner.
+        assert!(pieces[3].to < pieces[3].from);
+        assert_eq!(pieces[3].to, pieces[0].from);
+        assert_eq!(corner_pieces(&square, true, 180.0), None);
     }
 }

@@ -11,9 +11,9 @@ use std::path::Path;
 /// feature scale, ridge pixels and coloured clusters into `dir`, one PNG
 /// each, named by what they show.
 pub fn write_debug_images(stages: &Stages, dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::Write {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Write {
         path: dir.to_path_buf(),
-        cause: e.to_string(),
+        source,
     })?;
     let (w, h) = (stages.gradient.width as u32, stages.gradient.height as u32);
     let f = &stages.fields;
@@ -72,9 +72,6 @@ fn save(dir: &Path, name: &str, img: &image::DynamicImage) -> Result<()> {
     let path = dir.join(format!("{name}.png"));
     let mut bytes = Vec::new();
     img.write_to(&mut Cursor::new(&mut bytes), ImageFormat::Png)
-        .map_err(|e| Error::Write {
-            path: path.clone(),
-            cause: e.to_string(),
-        })?;
+        .map_err(|e| Error::Internal(format!("encoding {}: {e}", path.display())))?;
     write_atomic(&path, &bytes)
 }

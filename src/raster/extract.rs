@@ -2,7 +2,7 @@
 //! cheapest path between them under eq. (5).
 
 use super::cluster::{neighbours, Cluster};
-use super::corners::split_at_corners;
+use super::corners::{corner_pieces, Piece};
 use super::cost::link_cost;
 use super::ridge::Ridges;
 use std::cmp::Reverse;
@@ -63,14 +63,40 @@ pub fn extract_strokes(
     }
     let w = ridges.width;
     paths
-        .iter()
+        .into_iter()
         .flat_map(|path| {
             let points: Vec<[f32; 2]> = path
                 .pixels
                 .iter()
                 .map(|&i| [(i % w) as f32, (i / w) as f32])
                 .collect();
-            split_at_corners(path, &points, CORNER_TURN_DEG)
+            match corner_pieces(&points, path.closed, CORNER_TURN_DEG) {
+                Some(pieces) => cut(&path, &pieces),
+                None => vec![path],
+            }
+        })
+        .collect()
+}
+
+/// `path` cut into open `pieces` (index ranges into its pixels, see
+/// [`Piece`]).
+fn cut(path: &PixelPath, pieces: &[Piece]) -> Vec<PixelPath> {
+    pieces
+        .iter()
+        .map(|&Piece { from, to }| {
+            let pixels = if to >= from {
+                path.pixels[from..=to].to_vec()
+            } else {
+                path.pixels[from..]
+                    .iter()
+                    .chain(&path.pixels[..=to])
+                    .copied()
+                    .collect()
+            };
+            PixelPath {
+                pixels,
+                closed: false,
+            }
         })
         .collect()
 }

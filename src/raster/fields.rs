@@ -32,22 +32,14 @@ pub const NO_LINE_ERROR: f32 = 1.0;
 /// and hence every output bit, is the same for any number of threads.
 const BAND_ROWS: usize = 16;
 
-/// Kernel radii of the two-level processing (§4.3).
+/// Kernel radii of the two-level processing (§4.3); the defaults are
+/// [`super::options::ImageOptions`]'s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FieldParams {
     /// h_d, the small kernel radius (default 3).
     pub small_kernel: f32,
     /// h_b, the large kernel radius (default 7).
     pub large_kernel: f32,
-}
-
-impl Default for FieldParams {
-    fn default() -> Self {
-        FieldParams {
-            small_kernel: 3.0,
-            large_kernel: 7.0,
-        }
-    }
 }
 
 /// The fields over an image, row-major, `width`×`height`.

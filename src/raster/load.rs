@@ -6,22 +6,14 @@ use image::{DynamicImage, ImageFormat, ImageReader};
 use std::io::Cursor;
 use std::path::Path;
 
-/// Limits on untrusted images, checked before any pixel is decoded.
+/// Limits on untrusted images, checked before any pixel is decoded; the
+/// defaults are [`super::options::ImageOptions`]'s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImageLimits {
     /// Largest width or height in pixels (default 16384).
     pub max_side: u32,
     /// Largest pixel count (default 100 megapixels).
     pub max_pixels: u64,
-}
-
-impl Default for ImageLimits {
-    fn default() -> Self {
-        ImageLimits {
-            max_side: 16384,
-            max_pixels: 100_000_000,
-        }
-    }
 }
 
 /// A decoded input image and the bytes to embed for it.

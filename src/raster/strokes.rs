@@ -9,7 +9,8 @@ use crate::curve::{catmull_rom, sampling::sample_points};
 use crate::{LineKind, Stroke, StrokeAttributes};
 use kurbo::Point;
 
-/// How strokes are kept and drawn (§5.2–5.3, §8).
+/// How strokes are kept and drawn (§5.2–5.3, §8); the defaults are
+/// [`super::options::ImageOptions`]'s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StrokeParams {
     /// T_c: strokes shorter than this many pixels are removed (default 12).
@@ -29,21 +30,6 @@ pub struct StrokeParams {
     pub max_width: f32,
     /// Draw strokes below f_l at `min_width` instead of omitting them.
     pub keep_details: bool,
-}
-
-impl Default for StrokeParams {
-    fn default() -> Self {
-        StrokeParams {
-            min_length: 12.0,
-            detail_low: 0.45,
-            detail_high: 0.7,
-            focus_low: 0.2,
-            focus_high: 0.6,
-            min_width: 0.6,
-            max_width: 2.5,
-            keep_details: false,
-        }
-    }
 }
 
 /// Where `v` lies between `lo` and `hi`, clamped to [0, 1].

@@ -7,11 +7,13 @@ pub mod pdf;
 pub mod plot;
 pub mod png;
 pub mod raster;
+pub mod settings;
 pub mod svg;
 pub mod tessellate;
 
 pub use page::{PhysicalSize, Placement};
 pub use plot::PlotStats;
+pub use settings::OutputSettings;
 
 use crate::style::Style;
 use crate::{Drawing, Error, Result};
@@ -68,13 +70,28 @@ pub struct OutputOptions {
 }
 
 impl OutputOptions {
-    /// The default style at the default size with the given `margin` of 10 mm.
+    /// `style` at the default size and margin.
     pub fn new(style: Style) -> OutputOptions {
         OutputOptions {
             style,
-            margin: 10.0,
+            margin: OutputSettings::default().margin,
             ..OutputOptions::default()
         }
+    }
+
+    /// What the writers read for `settings`, checked: the style loaded and
+    /// the size parsed.
+    pub fn resolve(settings: &OutputSettings) -> Result<OutputOptions> {
+        settings.validate()?;
+        Ok(OutputOptions {
+            style: crate::style::load(&settings.style)?,
+            size: settings.size()?,
+            margin: settings.margin,
+            cmyk: settings.cmyk,
+            plotter: settings.plotter,
+            scale: settings.scale,
+            dpi: settings.dpi,
+        })
     }
 
     /// Where the canvas lies on the page.
@@ -151,9 +168,9 @@ pub fn encode(
 
 /// Writes `bytes` to a temporary file beside `path`, then renames it.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let fail = |e: std::io::Error| Error::Write {
+    let fail = |source: std::io::Error| Error::Write {
         path: path.to_path_buf(),
-        cause: e.to_string(),
+        source,
     };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,

@@ -477,6 +477,7 @@ mod tests {
                 input_kind: "image".into(),
                 source: "a<b>.png".into(),
                 parameters: serde_json::json!({"x": 1}),
+                output: None,
                 seed: 0,
             },
         }

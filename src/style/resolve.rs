@@ -246,6 +246,7 @@ mod tests {
                 input_kind: "mesh".into(),
                 source: "t".into(),
                 parameters: serde_json::Value::Null,
+                output: None,
                 seed: 0,
             },
         }

@@ -2,7 +2,8 @@
 #![allow(dead_code)]
 
 use fewlines::mesh::{draw_mesh, MeshOptions};
-use fewlines::raster::{draw_image, ImageOptions};
+use fewlines::pipeline::draw_image;
+use fewlines::raster::ImageOptions;
 use fewlines::render::{encode, Format, OutputOptions};
 use fewlines::Drawing;
 use std::path::{Path, PathBuf};

@@ -1,5 +1,7 @@
 //! Where the per-pixel stages (gradient, fields, ridges) run: on the CPU
-//! (the reference) or on a GPU through [`crate::gpu`] (cargo feature `gpu`).
+//! ([`crate::raster`], the reference) or on a GPU ([`crate::gpu`], cargo
+//! feature `gpu`). This dispatch sits above both, so neither engine names
+//! the other; [`super::ImagePipeline`] is its one caller.
 //!
 //! The rule: [`Backend::Auto`] uses a hardware adapter if there is one and
 //! the CPU otherwise; a software adapter (lavapipe, llvmpipe: slower than
@@ -8,48 +10,13 @@
 //! limits) falls back to the CPU and is noted in the [`BackendReport`]; under
 //! `Gpu` it is an [`Error::Gpu`].
 
-use super::fields::{FieldParams, Fields};
-use super::gradient::Gradient;
-use super::guidance::GuidanceField;
-use super::ridge::Ridges;
+use crate::error::GpuError;
+use crate::raster::fields::{FieldParams, Fields};
+use crate::raster::gradient::Gradient;
+use crate::raster::guidance::GuidanceField;
+pub use crate::raster::options::Backend;
+use crate::raster::ridge::Ridges;
 use crate::{Error, Result};
-
-/// Where the per-pixel stages run.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Backend {
-    /// The CPU (rayon), the reference. The library's default.
-    #[default]
-    Cpu,
-    /// A GPU, software adapters included; a failure is an error.
-    Gpu,
-    /// A hardware GPU if there is one, else the CPU; a GPU failure falls
-    /// back to the CPU. The command line's default.
-    Auto,
-}
-
-impl Backend {
-    /// The name used on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Backend::Cpu => "cpu",
-            Backend::Gpu => "gpu",
-            Backend::Auto => "auto",
-        }
-    }
-}
-
-impl std::str::FromStr for Backend {
-    type Err = String;
-
-    fn from_str(s: &str) -> std::result::Result<Backend, String> {
-        match s {
-            "cpu" => Ok(Backend::Cpu),
-            "gpu" => Ok(Backend::Gpu),
-            "auto" => Ok(Backend::Auto),
-            _ => Err(format!("'{s}' is not a backend (cpu, gpu, auto)")),
-        }
-    }
-}
 
 /// What ran the per-pixel stages of one run.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -85,9 +52,9 @@ impl BackendReport {
     }
 }
 
-/// What the GPU stage reads back (made only with the `gpu` feature).
+/// What the per-pixel stages computed on the GPU.
 #[derive(Clone, Debug)]
-pub struct GpuOutput {
+pub struct PixelStages {
     /// The (possibly guided) gradient.
     pub gradient: Gradient,
     /// The normalised fields and the fitting errors.
@@ -107,27 +74,26 @@ pub(crate) fn try_gpu(
     guide: Option<&GuidanceField>,
     ridge_low: Option<f32>,
     report: &mut BackendReport,
-) -> Result<Option<GpuOutput>> {
+) -> Result<Option<PixelStages>> {
     if backend == Backend::Cpu {
         return Ok(None);
     }
-    let outcome = run_gpu(
+    match run_gpu(
         backend,
         luminance,
         (width, height),
         params,
         guide,
         ridge_low,
-    );
-    match outcome {
+    ) {
         Ok((out, name)) => {
             report.adapter = Some(name);
             Ok(Some(out))
         }
-        Err((message, _)) if backend == Backend::Gpu => Err(Error::Gpu(message)),
-        Err((message, expected)) => {
-            report.fallback = Some(message);
-            report.fallback_expected = expected;
+        Err(e) if backend == Backend::Gpu => Err(Error::Gpu(e)),
+        Err(e) => {
+            report.fallback = Some(e.message);
+            report.fallback_expected = e.software_only;
             Ok(None)
         }
     }
@@ -141,7 +107,7 @@ fn run_gpu(
     params: &FieldParams,
     guide: Option<&GuidanceField>,
     ridge_low: Option<f32>,
-) -> std::result::Result<(GpuOutput, String), (String, bool)> {
+) -> std::result::Result<(PixelStages, String), GpuError> {
     use crate::gpu::{AdapterPolicy, Gpu};
     let policy = if backend == Backend::Gpu {
         AdapterPolicy::Any
@@ -157,12 +123,16 @@ fn run_gpu(
         Ok((out, gpu.info().name.clone()))
     }));
     match run {
-        Ok(Ok(done)) => Ok(done),
-        Ok(Err(e)) => {
-            let e: crate::gpu::GpuError = e;
-            Err((e.message, e.software_only))
-        }
-        Err(_) => Err(("wgpu panicked".to_string(), false)),
+        Ok(Ok((out, name))) => Ok((
+            PixelStages {
+                gradient: out.gradient,
+                fields: out.fields,
+                ridges: out.ridges,
+            },
+            name,
+        )),
+        Ok(Err(e)) => Err(e),
+        Err(_) => Err(GpuError::new("wgpu panicked")),
     }
 }
 
@@ -174,11 +144,11 @@ fn run_gpu(
     _: &FieldParams,
     _: Option<&GuidanceField>,
     _: Option<f32>,
-) -> std::result::Result<(GpuOutput, String), (String, bool)> {
-    Err((
-        "this fewlines was built without the gpu feature".into(),
-        true,
-    ))
+) -> std::result::Result<(PixelStages, String), GpuError> {
+    Err(GpuError {
+        message: "this fewlines was built without the gpu feature".into(),
+        software_only: true,
+    })
 }
 
 #[cfg(test)]

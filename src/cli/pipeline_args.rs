@@ -1,0 +1,146 @@
+//! The image pipeline's options on the command line, shared by `fewlines
+//! image` and `fewlines guide`. Each is an `Option`: what was given is laid
+//! over a record ([`PipelineArgs::overlay`]) — the library's defaults for
+//! `image`, the drawing's stored options for `guide` — and the library
+//! checks the result. No default is written here.
+
+use clap::Args;
+use fewlines::pipeline::backend::Backend;
+use fewlines::raster::ImageOptions;
+
+/// The image pipeline's options (defaults: `fewlines::raster::ImageOptions`).
+#[derive(Args, Debug, Clone, Default)]
+pub struct PipelineArgs {
+    /// h_d: radius in pixels of the small kernel (§4.3).
+    #[arg(long, value_name = "PX")]
+    pub small_kernel: Option<f32>,
+    /// h_b: radius in pixels of the large kernel (§4.3); also the
+    /// gap-bridging radius.
+    #[arg(long, value_name = "PX")]
+    pub large_kernel: Option<f32>,
+    /// T_h: likelihood a ridge pixel needs to seed a stroke (§4.2.1).
+    #[arg(long, value_name = "T_H")]
+    pub ridge_high: Option<f32>,
+    /// T_l: tracing stops at ridge pixels at or below this likelihood
+    /// (§4.2.1).
+    #[arg(long, value_name = "T_L")]
+    pub ridge_low: Option<f32>,
+    /// T_c: strokes shorter than this many pixels are removed (§8).
+    #[arg(long, value_name = "PX")]
+    pub min_length: Option<f32>,
+    /// f_l,f_h: feature-scale thresholds; below f_l a stroke is omitted, at
+    /// f_h it gets the maximum width (§5.2).
+    #[arg(long, value_name = "F_L,F_H", value_parser = pair)]
+    pub detail: Option<(f32, f32)>,
+    /// b_l,b_h: blurriness thresholds; below b_l a stroke is opaque, at b_h
+    /// transparent (§5.3).
+    #[arg(long, value_name = "B_L,B_H", value_parser = pair)]
+    pub focus: Option<(f32, f32)>,
+    /// Stroke width in pixels at f_l and at f_h.
+    #[arg(long, value_name = "MIN,MAX", value_parser = pair)]
+    pub line_width: Option<(f32, f32)>,
+    /// Draw strokes below f_l at the minimum width instead of omitting them (§5.2).
+    #[arg(long)]
+    pub keep_details: bool,
+    /// One stroke per cluster, as in the paper (by default what is left of a
+    /// cluster after its main stroke becomes strokes too).
+    #[arg(long)]
+    pub no_branches: bool,
+    /// Largest image accepted, in pixels.
+    #[arg(long, value_name = "N")]
+    pub max_pixels: Option<u64>,
+    /// Where the gradient, fields and ridges are computed: auto (a hardware
+    /// GPU if there is one, else the CPU), gpu (any adapter, software ones
+    /// included; an error if none works) or cpu [default: auto].
+    #[arg(long, value_name = "auto|gpu|cpu")]
+    pub backend: Option<Backend>,
+    /// Radius in pixels of the guidance weights around each guidance curve
+    /// (§6, eqs. (12)–(13)).
+    #[arg(long, value_name = "PX")]
+    pub guide_radius: Option<f32>,
+}
+
+/// Parses "A,B" into two numbers.
+fn pair(text: &str) -> Result<(f32, f32), String> {
+    let (a, b) = text
+        .split_once(',')
+        .ok_or_else(|| format!("expected two numbers A,B, got '{text}'"))?;
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("'{s}' is not a number"))
+    };
+    Ok((parse(a)?, parse(b)?))
+}
+
+impl PipelineArgs {
+    /// `base` with every option given here put in its place (a flag given
+    /// turns its option on). `backend` is `auto` unless given: it says
+    /// where this run computes, not what the drawing is.
+    pub fn overlay(&self, base: ImageOptions) -> ImageOptions {
+        let mut o = base;
+        macro_rules! given {
+            ($($field:ident),*) => {
+                $(if let Some(v) = self.$field {
+                    o.$field = v;
+                })*
+            };
+        }
+        given!(
+            small_kernel,
+            large_kernel,
+            ridge_high,
+            ridge_low,
+            min_length,
+            detail,
+            focus,
+            line_width,
+            max_pixels
+        );
+        o.keep_details |= self.keep_details;
+        o.no_branches |= self.no_branches;
+        if self.guide_radius.is_some() {
+            o.guide_radius = self.guide_radius;
+        }
+        o.backend = self.backend.unwrap_or(Backend::Auto);
+        o
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Probe {
+        #[command(flatten)]
+        p: PipelineArgs,
+    }
+
+    #[test]
+    fn only_given_options_replace_the_base() {
+        let base = ImageOptions {
+            ridge_high: 0.3,
+            keep_details: true,
+            ..ImageOptions::default()
+        };
+        let p = Probe::parse_from(["x", "--detail", "0.1,0.9", "--no-branches"]).p;
+        let o = p.overlay(base.clone());
+        assert_eq!(o.detail, (0.1, 0.9));
+        assert!(o.no_branches && o.keep_details);
+        assert_eq!(o.ridge_high, 0.3);
+        assert_eq!(o.backend, Backend::Auto);
+        let none = Probe::parse_from(["x"]).p.overlay(base.clone());
+        assert_eq!(
+            none,
+            ImageOptions {
+                backend: Backend::Auto,
+                ..base
+            }
+        );
+        assert!(Probe::try_parse_from(["x", "--focus", "1"]).is_err());
+    }
+}
