@@ -67,6 +67,7 @@ fn synthetic(n: usize) -> Drawing {
             output: None,
             seed: 0,
         },
+        guides: Vec::new(),
     }
 }
 

@@ -141,6 +141,10 @@ pub struct Drawing {
     pub source: SourceImage,
     /// How the drawing was made.
     pub provenance: Provenance,
+    /// Guidance curves (polylines in canvas coordinates) the drawing was
+    /// guided by, written into the SVG `guidance` layer so that a re-run
+    /// finds them; empty for most drawings.
+    pub guides: Vec<Vec<Point>>,
 }
 
 impl Drawing {

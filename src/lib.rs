@@ -31,6 +31,7 @@ pub mod pipeline;
 pub mod raster;
 pub mod render;
 pub mod style;
+pub mod vocabulary;
 
 pub use drawing::{Drawing, LineKind, Provenance, SourceImage, Stroke, StrokeAttributes};
 pub use error::{Error, Result};

@@ -39,6 +39,7 @@ fn drawing(strokes: Vec<Stroke>) -> Drawing {
             output: None,
             seed: 0,
         },
+        guides: Vec::new(),
     }
 }
 

@@ -35,6 +35,13 @@ draw_all() { # BIN OUT_DIR
     "$bin" mesh fixtures/meshes/bunny-npm.obj -o "$out/bunny.pdf" --cmyk >/dev/null 2>&1
     "$bin" mesh fixtures/meshes/bunny-npm.obj -o "$out/bunny.png" --size 400x400 >/dev/null 2>&1
     "$bin" mesh fixtures/meshes/fat-torus.obj -o "$out/torus-hidden.svg" --hidden --style technical >/dev/null 2>&1
+    "$bin" mesh fixtures/meshes/fat-torus.obj -o "$out/torus-hidden.pdf" --hidden >/dev/null 2>&1
+    # Guidance: image --guide writes the guides into the guidance layer, and
+    # guide re-runs the fixture Inkscape saved.
+    "$bin" image fixtures/guide/source.png --guide fixtures/guide/edited-inkscape.svg \
+        -o "$out/guided.svg" >"$out/guided.svg.log" 2>&1 || echo "exit $?" >>"$out/guided.svg.log"
+    "$bin" guide fixtures/guide/edited-inkscape.svg -o "$out/rerun.svg" \
+        >"$out/rerun.svg.log" 2>&1 || echo "exit $?" >>"$out/rerun.svg.log"
     for f in "$out"/*.svg; do
         python3 - "$f" <<'PY'
 import re, sys
@@ -46,7 +53,7 @@ PY
     done
 }
 
-sum=$(sha256sum "$before" | cut -d' ' -f1)
+sum=$(cat "$before" "$0" | sha256sum | cut -d' ' -f1)
 if [[ ! -f "$work/before/.sum" || $(cat "$work/before/.sum") != "$sum" ]]; then
     draw_all "$before" "$work/before"
     echo "$sum" >"$work/before/.sum"

@@ -6,13 +6,10 @@ use super::pipeline_args::PipelineArgs;
 use super::UsageError;
 use anyhow::Result;
 use clap::Args;
-use fewlines::guide::{self, splice};
+use fewlines::guide;
 use fewlines::pipeline::ImagePipeline;
 use fewlines::raster::{debug::write_debug_images, ImageOptions};
-use fewlines::render::{encode, write_atomic, Format, OutputOptions, OutputSettings};
-use fewlines::render::{write_drawing_with, WriteReport};
-use fewlines::Drawing;
-use kurbo::Point;
+use fewlines::render::{write_drawing_with, Format, OutputOptions, OutputSettings};
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -186,27 +183,13 @@ fn draw_one(
         drawing.provenance.parameters["guide"] = g.display().to_string().into();
     }
     drawing.provenance.output = Some(out.settings.clone());
-    let report = write_with_guides(&drawing, output, out.options, &curves)?;
+    // An SVG carries the guides in its guidance layer, so that `fewlines
+    // guide` on it re-runs with them.
+    drawing.guides = curves;
+    let report = write_drawing_with(&drawing, output, out.options)?;
     out.args
         .report(output, &report, out.options.placement(&drawing)?.mm_per_px);
     Ok(())
-}
-
-/// Writes `drawing` in the format `path` names; an SVG gets `guides` in its
-/// guidance layer, so that `fewlines guide` on it re-runs with them.
-fn write_with_guides(
-    drawing: &Drawing,
-    path: &Path,
-    options: &OutputOptions,
-    guides: &[Vec<Point>],
-) -> Result<WriteReport> {
-    if guides.is_empty() || Format::from_path(path)? != Format::Svg {
-        return Ok(write_drawing_with(drawing, path, options)?);
-    }
-    let (bytes, report) = encode(drawing, Format::Svg, options)?;
-    let text = String::from_utf8_lossy(&bytes);
-    write_atomic(path, splice::with_guides(&text, guides).as_bytes())?;
-    Ok(report)
 }
 
 fn is_dir_target(path: &Path) -> bool {

@@ -3,7 +3,7 @@
 //! labels), converted by usvg with all transforms applied, flattened to
 //! polylines in image pixel coordinates.
 
-use super::read::INKSCAPE_NS;
+use crate::vocabulary::{Layer, INKSCAPE_NS};
 use crate::{Error, Result};
 use kurbo::{Affine, BezPath, PathEl, Point};
 use std::path::Path;
@@ -42,7 +42,7 @@ pub fn sealed_options() -> usvg::Options<'static> {
 pub fn is_guidance_layer(n: &roxmltree::Node) -> bool {
     n.is_element()
         && n.tag_name().name() == "g"
-        && n.attribute((INKSCAPE_NS, "label")) == Some("guidance")
+        && n.attribute((INKSCAPE_NS, "label")) == Some(Layer::Guidance.label())
         && n.attribute((INKSCAPE_NS, "groupmode")) == Some("layer")
 }
 

@@ -6,16 +6,7 @@ use crate::{Error, Provenance, Result};
 use base64::Engine;
 use std::path::Path;
 
-/// The Inkscape namespace, for layer labels and group modes.
-pub const INKSCAPE_NS: &str = "http://www.inkscape.org/namespaces/inkscape";
-/// The XLink namespace of `xlink:href`.
-pub const XLINK_NS: &str = "http://www.w3.org/1999/xlink";
-/// The SVG namespace.
-pub const SVG_NS: &str = "http://www.w3.org/2000/svg";
-/// The id of the `<metadata>` element holding the provenance JSON.
-pub const PROVENANCE_ID: &str = "fewlines-provenance";
-/// The id of the embedded source `<image>`.
-pub const SOURCE_IMAGE_ID: &str = "source-image";
+pub use crate::vocabulary::{INKSCAPE_NS, PROVENANCE_ID, SOURCE_IMAGE_ID, SVG_NS, XLINK_NS};
 /// Largest SVG file read, in bytes (1 GiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// Largest number of XML nodes parsed.

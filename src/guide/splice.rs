@@ -4,32 +4,25 @@
 //! `sodipodi:namedview`, the user's layers and the guidance layer) stays as
 //! it was.
 //!
-//! Generated are the elements with the ids `layer-lines`, `layer-hidden`,
-//! `layer-centerlines`, and every element whose id starts with `fewlines-`
-//! (the provenance `<metadata>`, style `<defs>`); `layer-source` only when
-//! the source is replaced (`--source`). A generated element of the new
+//! Generated are the elements [`crate::vocabulary::is_generated`] names: the
+//! layers `lines`, `hidden` and `centerlines`, and every element whose id
+//! starts with `fewlines-` (the provenance `<metadata>`, style `<defs>`);
+//! the `source` layer only when the source is replaced (`--source`). Both
+//! documents are parsed and elements found by id and position, never by
+//! the bytes the writer happens to emit. A generated element of the new
 //! drawing that the document lacks is inserted after the nearest generated
 //! element before it in the new drawing's order, or before `</svg>`.
 
 use super::curves::is_guidance_layer;
-use super::read::{INKSCAPE_NS, SVG_NS, XLINK_NS};
+use crate::vocabulary::{is_generated, Layer, NAMESPACES, SVG_NS};
 use crate::{Error, Result};
 use std::ops::Range;
 
-/// The fixed ids of the generated layers that a re-run replaces.
-pub const GENERATED_LAYERS: [&str; 3] = ["layer-lines", "layer-hidden", "layer-centerlines"];
-
 /// The id of the embedded source's layer.
-pub const SOURCE_LAYER: &str = "layer-source";
+const SOURCE_LAYER: &str = Layer::Source.id();
 
 /// The id of the guidance layer fewlines writes.
-pub const GUIDANCE_LAYER: &str = "layer-guidance";
-
-fn is_generated(id: &str, replace_source: bool) -> bool {
-    GENERATED_LAYERS.contains(&id)
-        || id.starts_with("fewlines-")
-        || (replace_source && id == SOURCE_LAYER)
-}
+const GUIDANCE_LAYER: &str = Layer::Guidance.id();
 
 /// The generated elements of a document, outermost only, as (id, range).
 fn generated<'a>(
@@ -70,7 +63,7 @@ pub fn splice(
     replace_source: bool,
 ) -> Result<String> {
     let fresh_doc = roxmltree::Document::parse(fresh)
-        .map_err(|e| Error::BadParameter(format!("internal: the new SVG does not parse: {e}")))?;
+        .map_err(|e| Error::Internal(format!("the new SVG does not parse: {e}")))?;
     let mut new_parts: Vec<(&str, Range<usize>)> = generated(&fresh_doc, true)
         .into_iter()
         .filter(|(id, _)| {
@@ -189,18 +182,10 @@ fn root_content_end(
 /// does not make: (prefix or "" for the default, URI).
 fn missing_namespaces(doc: &roxmltree::Document) -> Vec<(&'static str, &'static str)> {
     let root = doc.root_element();
-    [
-        ("", SVG_NS),
-        ("xlink", XLINK_NS),
-        ("inkscape", INKSCAPE_NS),
-        (
-            "sodipodi",
-            "http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd",
-        ),
-    ]
-    .into_iter()
-    .filter(|(p, uri)| root.lookup_namespace_uri((!p.is_empty()).then_some(*p)) != Some(*uri))
-    .collect()
+    NAMESPACES
+        .into_iter()
+        .filter(|(p, uri)| root.lookup_namespace_uri((!p.is_empty()).then_some(*p)) != Some(*uri))
+        .collect()
 }
 
 /// `element` (fewlines' own text) with `prefixes` declared on its start tag.
@@ -222,52 +207,10 @@ fn add_namespaces(element: &str, prefixes: &[(&str, &str)]) -> String {
     format!("{}{}{}", &element[..name_end], decl, &element[name_end..])
 }
 
-/// The empty guidance layer fewlines writes.
-const EMPTY_GUIDANCE: &str =
-    "<g id=\"layer-guidance\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\"/>";
-
-/// `svg`, as fewlines writes it, with `curves` (polylines in pixel
-/// coordinates) drawn in its empty guidance layer as the pen tool would,
-/// ids `guide-0001`…; unchanged if it has no empty guidance layer.
-pub fn with_guides(svg: &str, curves: &[Vec<kurbo::Point>]) -> String {
-    use crate::render::svg::num;
-    let Some(at) = svg.find(EMPTY_GUIDANCE) else {
-        return svg.to_string();
-    };
-    let mut layer = String::from(
-        "<g id=\"layer-guidance\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\">\n",
-    );
-    for (k, curve) in curves.iter().enumerate() {
-        let d: Vec<String> = curve
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                format!(
-                    "{}{} {}",
-                    if i == 0 { "M" } else { "L" },
-                    num(p.x),
-                    num(p.y)
-                )
-            })
-            .collect();
-        layer.push_str(&format!(
-            "<path id=\"guide-{:04}\" d=\"{}\" fill=\"none\" stroke=\"#ffcc00\" stroke-width=\"1\"/>\n",
-            k + 1,
-            d.join(" ")
-        ));
-    }
-    layer.push_str("</g>");
-    format!(
-        "{}{}{}",
-        &svg[..at],
-        layer,
-        &svg[at + EMPTY_GUIDANCE.len()..]
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vocabulary::INKSCAPE_NS;
 
     const FRESH: &str = "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\"0 0 4 4\">\n\
 <metadata id=\"fewlines-provenance\">NEW</metadata>\n\
@@ -319,21 +262,6 @@ mod tests {
         assert!(at("id=\"layer-lines\"") < at("id=\"layer-centerlines\""));
         assert!(at("id=\"layer-centerlines\"") < at("id=\"mine\""));
         assert!(at("id=\"mine\"") < at("id=\"layer-guidance\""));
-    }
-
-    #[test]
-    fn guides_go_into_the_empty_guidance_layer() {
-        let curves = vec![vec![
-            kurbo::Point::new(0.5, 1.0),
-            kurbo::Point::new(3.25, 2.0),
-        ]];
-        let out = with_guides(FRESH, &curves);
-        assert!(
-            out.contains("<path id=\"guide-0001\" d=\"M0.5 1 L3.25 2\""),
-            "{out}"
-        );
-        assert!(roxmltree::Document::parse(&out).is_ok());
-        assert_eq!(with_guides("<svg/>", &curves), "<svg/>");
     }
 
     #[test]

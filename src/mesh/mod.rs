@@ -393,6 +393,7 @@ pub fn render(
                 bytes: png,
             },
             provenance,
+            guides: Vec::new(),
         },
         stats,
         warnings,

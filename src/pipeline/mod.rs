@@ -216,6 +216,7 @@ impl ImagePipeline {
                 output: None,
                 seed: 0,
             },
+            guides: Vec::new(),
         })
     }
 
@@ -377,6 +378,7 @@ fn unreachable_drawing() -> Drawing {
             output: None,
             seed: 0,
         },
+        guides: Vec::new(),
     }
 }
 

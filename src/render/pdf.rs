@@ -12,6 +12,7 @@ use super::plot::Plan;
 use super::svg::mark_outline;
 use super::OutputOptions;
 use crate::style::Mark;
+use crate::vocabulary::Layer;
 use crate::{Drawing, Error, LineKind, Result, SourceImage};
 use kurbo::{BezPath, PathEl};
 use pdf_writer::types::{LineCapStyle, LineJoinStyle};
@@ -124,15 +125,14 @@ fn coord(v: f64) -> f32 {
     ((v * 1000.0).round() / 1000.0) as f32
 }
 
-/// The layers, in SVG order: (label, default visibility).
-fn layers(drawing: &Drawing) -> Vec<(&'static str, bool)> {
-    let mut out = vec![("source", false), ("lines", true)];
-    if drawing.strokes.iter().any(|s| !s.visible) {
-        out.push(("hidden", true));
-    }
-    out.push(("centerlines", false));
-    out.push(("guidance", true));
-    out
+/// The layers, in SVG order ([`Layer::ALL`]; `hidden` only where there are
+/// hidden strokes).
+fn layers(drawing: &Drawing) -> Vec<Layer> {
+    let hidden = drawing.strokes.iter().any(|s| !s.visible);
+    Layer::ALL
+        .into_iter()
+        .filter(|&l| hidden || l != Layer::Hidden)
+        .collect()
 }
 
 /// The source image as 8-bit RGB, if there is one that decodes.
@@ -230,13 +230,13 @@ pub fn write(
         c.transform([k, 0.0, 0.0, -k, left, ph - top]);
     });
     let source = source_rgb(drawing);
-    for (i, (label, _)) in layer_list.iter().enumerate() {
+    for (i, layer) in layer_list.iter().enumerate() {
         raw.extend(ops(|c| {
             c.begin_marked_content_with_properties(Name(b"OC"))
                 .properties_named(Name(format!("oc{i}").as_bytes()));
         }));
-        match *label {
-            "source" if source.is_some() => {
+        match layer {
+            Layer::Source if source.is_some() => {
                 let (w, h) = (drawing.width as f32, drawing.height as f32);
                 raw.extend(ops(|c| {
                     c.save_state();
@@ -245,14 +245,14 @@ pub fn write(
                     c.restore_state();
                 }));
             }
-            "lines" | "hidden" => {
-                let visible = *label == "lines";
+            Layer::Lines | Layer::Hidden => {
+                let visible = *layer == Layer::Lines;
                 match plan {
                     Some(plan) if visible => raw.extend(ops(|c| pens(c, plan, colours))),
                     _ => fills(&mut raw, drawing, marks, &fill_ops, visible, colours),
                 }
             }
-            "centerlines" => {
+            Layer::Centerlines => {
                 raw.extend(ops(|c| {
                     c.set_line_cap(LineCapStyle::RoundCap);
                     c.set_line_join(LineJoinStyle::RoundJoin);
@@ -304,7 +304,7 @@ pub fn write(
             layer_list
                 .iter()
                 .enumerate()
-                .filter(|(_, l)| !l.1)
+                .filter(|(_, l)| !l.visible())
                 .map(|(i, _)| ocg(i)),
         );
         d.finish();
@@ -348,10 +348,10 @@ pub fn write(
         img.width(*w as i32).height(*h as i32).bits_per_component(8);
         img.color_space().device_rgb();
     }
-    for (i, (label, _)) in layer_list.iter().enumerate() {
+    for (i, layer) in layer_list.iter().enumerate() {
         let mut o = pdf.indirect(ocg(i)).dict();
         o.pair(Name(b"Type"), Name(b"OCG"));
-        o.pair(Name(b"Name"), TextStr(label));
+        o.pair(Name(b"Name"), TextStr(layer.label()));
     }
     for (a, id) in &gs_ids {
         let alpha = f32::from(*a) / 255.0;

@@ -1,18 +1,17 @@
-//! The layered SVG writer (DESIGN.md, "SVG"): Inkscape layers `source`,
-//! `lines`, `hidden`, `centerlines` and `guidance`, provenance JSON in
-//! `<metadata>`, and the viewBox on the input's pixel grid.
+//! The layered SVG writer (docs/ARCHITECTURE.md, "SVG"): Inkscape layers
+//! `source`, `lines`, `hidden`, `centerlines` and `guidance`, provenance
+//! JSON in `<metadata>`, and the viewBox on the input's pixel grid. The
+//! names come from [`crate::vocabulary`].
 
 use super::page::Placement;
 use super::plot::Plan;
 use crate::style::{hex, outline, resolve, Mark, Style};
+use crate::vocabulary::{self as names, Layer, NAMESPACES};
 use crate::{Drawing, LineKind, SourceImage, Stroke};
 use base64::Engine;
 use kurbo::{BezPath, PathEl};
 use rayon::prelude::*;
 use std::fmt::Write;
-
-/// The labels of the layers, in document order.
-pub const LAYERS: [&str; 5] = ["source", "lines", "hidden", "centerlines", "guidance"];
 
 /// Renders `drawing` as SVG text with the default style.
 pub fn to_string(drawing: &Drawing) -> String {
@@ -63,18 +62,20 @@ pub fn write(
     } else {
         (w.to_string(), h.to_string())
     };
+    s.push_str("<svg");
+    for (prefix, uri) in NAMESPACES {
+        let colon = if prefix.is_empty() { "" } else { ":" };
+        let _ = write!(s, " xmlns{colon}{prefix}=\"{uri}\"");
+    }
     let _ = writeln!(
         s,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" \
-         xmlns:xlink=\"http://www.w3.org/1999/xlink\" \
-         xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
-         xmlns:sodipodi=\"http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd\" \
-         version=\"1.1\" width=\"{sw}\" height=\"{sh}\" viewBox=\"0 0 {w} {h}\">"
+        " version=\"1.1\" width=\"{sw}\" height=\"{sh}\" viewBox=\"0 0 {w} {h}\">"
     );
     let provenance = serde_json::to_string(&drawing.provenance).unwrap_or_default();
     let _ = writeln!(
         s,
-        "<metadata id=\"fewlines-provenance\">{}</metadata>",
+        "<metadata id=\"{}\">{}</metadata>",
+        names::PROVENANCE_ID,
         escape(&provenance)
     );
     let grain = grain_defs(&mut s, drawing, style);
@@ -82,15 +83,16 @@ pub fn write(
     // source: hidden and locked.
     let _ = write!(
         s,
-        "<g id=\"layer-source\" inkscape:groupmode=\"layer\" inkscape:label=\"source\" \
-         sodipodi:insensitive=\"true\" style=\"display:none\">"
+        "{} sodipodi:insensitive=\"true\" style=\"display:none\">",
+        layer_start(Layer::Source)
     );
     if let SourceImage::Encoded { mime, bytes } = &drawing.source {
         let data = base64::engine::general_purpose::STANDARD.encode(bytes);
         let _ = write!(
             s,
-            "\n<image id=\"source-image\" x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" \
-             preserveAspectRatio=\"none\" xlink:href=\"data:{mime};base64,{data}\"/>\n"
+            "\n<image id=\"{}\" x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" \
+             preserveAspectRatio=\"none\" xlink:href=\"data:{mime};base64,{data}\"/>\n",
+            names::SOURCE_IMAGE_ID
         );
     }
     s.push_str("</g>\n");
@@ -110,19 +112,17 @@ pub fn write(
         })
         .collect();
 
-    for (label, visible) in [("lines", true), ("hidden", false)] {
+    for (layer, visible) in [(Layer::Lines, true), (Layer::Hidden, false)] {
+        let label = layer.label();
         if !visible && drawing.strokes.iter().all(|st| st.visible) {
             continue;
         }
         let mask = if visible && grain {
-            " mask=\"url(#fewlines-grain)\""
+            format!(" mask=\"url(#{})\"", names::GRAIN_MASK_ID)
         } else {
-            ""
+            String::new()
         };
-        let _ = writeln!(
-            s,
-            "<g id=\"layer-{label}\" inkscape:groupmode=\"layer\" inkscape:label=\"{label}\"{mask}>"
-        );
+        let _ = writeln!(s, "{}{mask}>", layer_start(layer));
         if let (true, Some(plan)) = (visible, plan) {
             pen_layers(&mut s, plan, &ids, placement);
             s.push_str("</g>\n");
@@ -167,9 +167,10 @@ pub fn write(
         s.push_str("</g>\n");
     }
 
-    s.push_str(
-        "<g id=\"layer-centerlines\" inkscape:groupmode=\"layer\" inkscape:label=\"centerlines\" \
-         style=\"display:none\">\n",
+    let _ = writeln!(
+        s,
+        "{} style=\"display:none\">",
+        layer_start(Layer::Centerlines)
     );
     let colour = hex(style.colour);
     let centre_data: Vec<String> = drawing
@@ -204,11 +205,44 @@ pub fn write(
         s.push_str("</g>\n");
     }
     s.push_str("</g>\n");
-    s.push_str(
-        "<g id=\"layer-guidance\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\"/>\n",
-    );
+    guidance_layer(&mut s, &drawing.guides);
     s.push_str("</svg>\n");
     s
+}
+
+/// The start of a layer's `<g>`, open for more attributes.
+fn layer_start(layer: Layer) -> String {
+    format!(
+        "<g id=\"{}\" inkscape:groupmode=\"layer\" inkscape:label=\"{}\"",
+        layer.id(),
+        layer.label()
+    )
+}
+
+/// The guidance layer: empty, or with the drawing's guidance curves as the
+/// pen tool draws them (ids `guide-0001`…), so that a re-run finds them.
+fn guidance_layer(s: &mut String, guides: &[Vec<kurbo::Point>]) {
+    let start = layer_start(Layer::Guidance);
+    if guides.is_empty() {
+        let _ = writeln!(s, "{start}/>");
+        return;
+    }
+    let _ = writeln!(s, "{start}>");
+    for (k, curve) in guides.iter().enumerate() {
+        let _ = write!(s, "<path id=\"{}\" d=\"", names::guide_id(k + 1));
+        for (i, p) in curve.iter().enumerate() {
+            let _ = write!(
+                s,
+                "{}{}{} {}",
+                if i == 0 { "" } else { " " },
+                if i == 0 { "M" } else { "L" },
+                num(p.x),
+                num(p.y)
+            );
+        }
+        s.push_str("\" fill=\"none\" stroke=\"#ffcc00\" stroke-width=\"1\"/>\n");
+    }
+    s.push_str("</g>\n");
 }
 
 /// The filled outline of a mark: every piece's outline as subpaths.
@@ -248,9 +282,11 @@ fn grain_defs(s: &mut String, drawing: &Drawing, style: &Style) -> bool {
     let (w, h) = (drawing.width, drawing.height);
     let _ = writeln!(
         s,
-        "<defs id=\"fewlines-defs\">\n<pattern id=\"fewlines-grain-tile\" patternUnits=\"userSpaceOnUse\" \
+        "<defs id=\"{defs}\">\n<pattern id=\"{mask}-tile\" patternUnits=\"userSpaceOnUse\" \
          x=\"0\" y=\"0\" width=\"{t}\" height=\"{t}\">\n<rect width=\"{t}\" height=\"{t}\" fill=\"#ffffff\"/>",
-        t = num(tile)
+        t = num(tile),
+        defs = names::DEFS_ID,
+        mask = names::GRAIN_MASK_ID
     );
     let step = |n: u32| n as f32 / GRAIN_CELLS as f32;
     for j in 0..GRAIN_CELLS {
@@ -277,9 +313,10 @@ fn grain_defs(s: &mut String, drawing: &Drawing, style: &Style) -> bool {
     }
     let _ = writeln!(
         s,
-        "</pattern>\n<mask id=\"fewlines-grain\" maskUnits=\"userSpaceOnUse\" x=\"0\" y=\"0\" \
+        "</pattern>\n<mask id=\"{mask}\" maskUnits=\"userSpaceOnUse\" x=\"0\" y=\"0\" \
          width=\"{w}\" height=\"{h}\">\n<rect x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" \
-         fill=\"url(#fewlines-grain-tile)\"/>\n</mask>\n</defs>"
+         fill=\"url(#{mask}-tile)\"/>\n</mask>\n</defs>",
+        mask = names::GRAIN_MASK_ID
     );
     true
 }
@@ -480,6 +517,7 @@ mod tests {
                 output: None,
                 seed: 0,
             },
+            guides: Vec::new(),
         }
     }
 
@@ -540,5 +578,25 @@ mod tests {
         let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
         assert_eq!(tree.size().width(), 16.0);
         assert!(tree.root().has_children());
+    }
+
+    #[test]
+    fn guides_are_written_into_the_guidance_layer_a_reader_finds() {
+        let mut d = drawing();
+        assert!(to_string(&d).contains(&format!("{}/>", layer_start(Layer::Guidance))));
+        d.guides = vec![vec![
+            kurbo::Point::new(0.5, 1.0),
+            kurbo::Point::new(3.25, 2.0),
+        ]];
+        let svg = to_string(&d);
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        let layer = doc
+            .descendants()
+            .find(|n| n.attribute("id") == Some(Layer::Guidance.id()))
+            .unwrap();
+        assert!(crate::guide::curves::is_guidance_layer(&layer));
+        let path = layer.children().find(|n| n.is_element()).unwrap();
+        assert_eq!(path.attribute("id"), Some("guide-0001"));
+        assert_eq!(path.attribute("d"), Some("M0.5 1 L3.25 2"));
     }
 }

@@ -249,6 +249,7 @@ mod tests {
                 output: None,
                 seed: 0,
             },
+            guides: Vec::new(),
         }
     }
 
