@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 /// What kind of feature a stroke depicts. Each kind gets its own sub-group in
 /// the SVG `lines` layer, in the order of [`LineKind::ALL`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LineKind {
     /// A ridge of the image likelihood function (image paper §4).

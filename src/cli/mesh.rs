@@ -1,12 +1,14 @@
 //! `fewlines mesh IN.obj -o OUT.svg`: a suggestive line drawing of a
 //! triangle mesh (mesh paper, "A Few Good Lines").
 
-use fewlines::mesh::{draw_mesh, Estimator, GraphKind, MeshOptions, View, MESH_KINDS};
+use fewlines::mesh::{draw_mesh, Estimator, GraphKind, MeshOptions, MESH_KINDS};
 use fewlines::LineKind;
 use std::path::PathBuf;
 
 /// Arguments of `fewlines mesh`. Symbols are the paper's; R is the distance
-/// from the bounding-box centre to the farthest vertex.
+/// from the bounding-box centre to the farthest vertex. Each option is an
+/// `Option` laid over `MeshOptions::default()` ([`MeshArgs::options`]),
+/// where the defaults are written.
 #[derive(clap::Args, Debug, Clone)]
 pub struct MeshArgs {
     /// The OBJ file to draw (triangles or polygons; v/vt/vn indices).
@@ -16,62 +18,62 @@ pub struct MeshArgs {
     pub output: PathBuf,
     /// Eye direction AZ,EL in degrees: eye = c + d·(cos EL·sin AZ, sin EL,
     /// cos EL·cos AZ); AZ = 0 looks down −Z, EL is clamped to ±89.9.
-    #[arg(long, value_name = "AZ,EL", default_value = "30,20", value_parser = parse_pair, allow_hyphen_values = true)]
-    pub view: (f64, f64),
+    #[arg(long, value_name = "AZ,EL", value_parser = parse_pair, allow_hyphen_values = true)]
+    pub view: Option<(f64, f64)>,
     /// Vertical field of view in degrees; the eye is at d = 1.05·R / sin(fov/2).
-    #[arg(long, default_value_t = 30.0)]
-    pub fov: f64,
+    #[arg(long)]
+    pub fov: Option<f64>,
     /// Orthographic view of half-height 1.05·R instead of perspective.
     #[arg(long)]
     pub ortho: bool,
     /// Canvas size in px.
-    #[arg(long, value_name = "WxH", default_value = "1024x1024", value_parser = parse_size)]
-    pub size: (u32, u32),
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
     /// Feature types to draw (§3.1), comma-separated: silhouette, boundary,
     /// crease, cap, pit, or all.
-    #[arg(long, value_name = "LIST", default_value = "all", value_parser = parse_features)]
-    pub features: FeatureList,
+    #[arg(long, value_name = "LIST", value_parser = parse_features)]
+    pub features: Option<FeatureList>,
     /// Crease angle range (min, max) in degrees between the normals of two
     /// front faces (§3.1: 0 ≤ min ≤ θ ≤ max ≤ 180).
-    #[arg(long, value_name = "MIN,MAX", default_value = "45,180", value_parser = parse_pair)]
-    pub crease: (f64, f64),
+    #[arg(long, value_name = "MIN,MAX", value_parser = parse_pair)]
+    pub crease: Option<(f64, f64)>,
     /// Curvature estimator w_i (§3.1): turk = Turk's maximum curvature (m1),
     /// nomura = cotangent mean curvature after Nomura & Hamada (m2).
-    #[arg(long, value_enum, default_value_t = CurvatureArg::Turk)]
-    pub curvature: CurvatureArg,
+    #[arg(long, value_enum)]
+    pub curvature: Option<CurvatureArg>,
     /// Cap threshold τ_cap: a vertex is convex when w > τ_cap (w in units of 1/R;
     /// a sphere has w = 1).
-    #[arg(long, default_value_t = 4.0)]
-    pub cap_threshold: f32,
+    #[arg(long)]
+    pub cap_threshold: Option<f32>,
     /// Pit threshold τ_pit: a vertex is concave when w < −τ_pit.
-    #[arg(long, default_value_t = 8.0)]
-    pub pit_threshold: f32,
+    #[arg(long)]
+    pub pit_threshold: Option<f32>,
     /// Chaining graphs G (§3.2): undirected (fewer, longer chains) or directed
     /// (random edge directions: more, shorter chains, a looser drawing).
-    #[arg(long, value_enum, default_value_t = GraphArg::Undirected)]
-    pub graph: GraphArg,
+    #[arg(long, value_enum)]
+    pub graph: Option<GraphArg>,
     /// Seed of the random generator behind every chaining choice (§3.2).
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// B-spline order m (§3.4), degree m − 1: higher orders pull the strokes
     /// in at their ends (gaps, enclosures) and drop chains shorter than m.
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u8).range(2..=6))]
-    pub order: u8,
+    #[arg(long, value_parser = clap::value_parser!(u8).range(2..=6))]
+    pub order: Option<u8>,
     /// Depth-test offset δ along the vertex normal (§3.5), in units of R.
-    #[arg(long, default_value_t = 0.005)]
-    pub offset: f64,
+    #[arg(long)]
+    pub offset: Option<f64>,
     /// Keep occluded lines, in the SVG `hidden` layer.
     #[arg(long)]
     pub hidden: bool,
     /// Minimum relative line weight ε (§3.3), 0..1.
-    #[arg(long, default_value_t = 0.25)]
-    pub min_weight: f64,
+    #[arg(long)]
+    pub min_weight: Option<f64>,
     /// Line width in px at full weight (§3.3 weight scaling).
-    #[arg(long, default_value_t = 3.0)]
-    pub weight_scale: f64,
+    #[arg(long)]
+    pub weight_scale: Option<f64>,
     /// Z-buffer supersampling per axis (2..4).
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(2..=4))]
-    pub supersample: u32,
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..=4))]
+    pub supersample: Option<u32>,
     /// Print n_c and l_c per feature type (Fig. 11) to stderr.
     #[arg(long)]
     pub stats: bool,
@@ -149,37 +151,57 @@ fn parse_features(s: &str) -> Result<FeatureList, String> {
 }
 
 impl MeshArgs {
-    /// The library options these arguments stand for.
+    /// The library options these arguments stand for: the defaults with
+    /// every option given put in its place (checked by the library).
     pub fn options(&self) -> MeshOptions {
-        MeshOptions {
-            view: View {
-                azimuth: self.view.0,
-                elevation: self.view.1,
-                fov: self.fov,
-                ortho: self.ortho,
-                width: self.size.0,
-                height: self.size.1,
-            },
-            features: self.features.0.clone(),
-            crease: self.crease,
-            curvature: match self.curvature {
+        let mut o = MeshOptions::default();
+        if let Some((az, el)) = self.view {
+            (o.view.azimuth, o.view.elevation) = (az, el);
+        }
+        if let Some(fov) = self.fov {
+            o.view.fov = fov;
+        }
+        o.view.ortho |= self.ortho;
+        if let Some((w, h)) = self.size {
+            (o.view.width, o.view.height) = (w, h);
+        }
+        if let Some(f) = &self.features {
+            o.features = f.0.clone();
+        }
+        if let Some(c) = self.curvature {
+            o.curvature = match c {
                 CurvatureArg::Turk => Estimator::Turk,
                 CurvatureArg::Nomura => Estimator::Nomura,
-            },
-            cap_threshold: self.cap_threshold,
-            pit_threshold: self.pit_threshold,
-            graph: match self.graph {
+            };
+        }
+        if let Some(g) = self.graph {
+            o.graph = match g {
                 GraphArg::Undirected => GraphKind::Undirected,
                 GraphArg::Directed => GraphKind::Directed,
-            },
-            seed: self.seed,
-            order: usize::from(self.order),
-            offset: self.offset,
-            hidden: self.hidden,
-            min_weight: self.min_weight,
-            weight_scale: self.weight_scale,
-            supersample: self.supersample,
+            };
         }
+        if let Some(m) = self.order {
+            o.order = usize::from(m);
+        }
+        macro_rules! given {
+            ($($field:ident),*) => {
+                $(if let Some(v) = self.$field {
+                    o.$field = v;
+                })*
+            };
+        }
+        given!(
+            crease,
+            cap_threshold,
+            pit_threshold,
+            seed,
+            offset,
+            min_weight,
+            weight_scale,
+            supersample
+        );
+        o.hidden |= self.hidden;
+        o
     }
 }
 

@@ -36,8 +36,10 @@ fn unit(a: V3) -> V3 {
     [a[0] / l, a[1] / l, a[2] / l]
 }
 
-/// What the user chooses about the view.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// What the user chooses about the view. Serialised by the command line's
+/// names: `view` [AZ, EL], `fov`, `ortho`, `size` [W, H].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
+#[serde(into = "ViewRecord", from = "ViewRecord")]
 pub struct View {
     /// Azimuth AZ in degrees (`--view AZ,EL`, default 30).
     pub azimuth: f64,
@@ -62,6 +64,46 @@ impl Default for View {
             ortho: false,
             width: 1024,
             height: 1024,
+        }
+    }
+}
+
+/// [`View`] as the options record stores it.
+#[derive(Clone, Copy, Serialize, serde::Deserialize)]
+#[serde(default)]
+struct ViewRecord {
+    view: (f64, f64),
+    fov: f64,
+    ortho: bool,
+    size: (u32, u32),
+}
+
+impl Default for ViewRecord {
+    fn default() -> Self {
+        View::default().into()
+    }
+}
+
+impl From<View> for ViewRecord {
+    fn from(v: View) -> Self {
+        ViewRecord {
+            view: (v.azimuth, v.elevation),
+            fov: v.fov,
+            ortho: v.ortho,
+            size: (v.width, v.height),
+        }
+    }
+}
+
+impl From<ViewRecord> for View {
+    fn from(r: ViewRecord) -> Self {
+        View {
+            azimuth: r.view.0,
+            elevation: r.view.1,
+            fov: r.fov,
+            ortho: r.ortho,
+            width: r.size.0,
+            height: r.size.1,
         }
     }
 }

@@ -17,7 +17,7 @@ use super::rng::SplitMix64;
 use serde::Serialize;
 
 /// Undirected or directed feature graphs (`--graph`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum GraphKind {
     /// Every edge usable both ways: fewer, longer chains ("tighter" drawing).

@@ -13,7 +13,7 @@ use super::load::TriMesh;
 use rayon::prelude::*;
 
 /// Which estimator gives w_i.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Estimator {
     /// Turk's approximate maximum curvature (the paper's ref. 27, "m1").

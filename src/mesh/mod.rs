@@ -53,10 +53,15 @@ pub const MESH_KINDS: [LineKind; 5] = [
     LineKind::Pit,
 ];
 
-/// Every option of the mesh pipeline (the CLI's `fewlines mesh` flags).
-#[derive(Clone, Debug, PartialEq)]
+/// Every option of the mesh pipeline, the one record of them: serde names
+/// are the `fewlines mesh` option names, [`Default`] holds the defaults
+/// (the only place they are written), [`MeshOptions::validate`] the ranges,
+/// and the provenance stores it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case", default)]
 pub struct MeshOptions {
-    /// Camera and canvas.
+    /// Camera and canvas (`view`, `fov`, `ortho`, `size`).
+    #[serde(flatten)]
     pub view: View,
     /// Which feature types to draw (default: all five).
     pub features: Vec<LineKind>,
@@ -440,34 +445,42 @@ fn make_stroke(kind: LineKind, run: &Run, w_ref: f32, opts: &MeshOptions) -> Opt
 
 /// Every option, the camera and the reference curvature, by long option name.
 fn parameters(opts: &MeshOptions, a: &Analysis, w_ref: f32) -> serde_json::Value {
-    let v = &opts.view;
-    serde_json::json!({
-        "view": [v.azimuth, v.elevation],
-        "fov": v.fov,
-        "ortho": v.ortho,
-        "size": [v.width, v.height],
-        "features": opts.features.iter().map(|k| k.name()).collect::<Vec<_>>(),
-        "crease": [opts.crease.0, opts.crease.1],
-        "curvature": opts.curvature,
-        "cap-threshold": opts.cap_threshold,
-        "pit-threshold": opts.pit_threshold,
-        "graph": opts.graph,
-        "seed": opts.seed,
-        "order": opts.order,
-        "offset": opts.offset,
-        "hidden": opts.hidden,
-        "min-weight": opts.min_weight,
-        "weight-scale": opts.weight_scale,
-        "supersample": opts.supersample,
-        "reference-curvature": w_ref,
-        "camera": {
-            "centre": a.bounds.0,
-            "radius": a.bounds.1,
-            "eye": a.camera.eye,
-            "right": a.camera.right,
-            "up": a.camera.up,
-            "forward": a.camera.forward,
-            "k": a.camera.k,
-        },
-    })
+    let mut record = serde_json::to_value(opts).unwrap_or_default();
+    record["reference-curvature"] = w_ref.into();
+    record["camera"] = serde_json::json!({
+        "centre": a.bounds.0,
+        "radius": a.bounds.1,
+        "eye": a.camera.eye,
+        "right": a.camera.right,
+        "up": a.camera.up,
+        "forward": a.camera.forward,
+        "k": a.camera.k,
+    });
+    record
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_options_record_uses_the_option_names_and_round_trips() {
+        let mut o = MeshOptions::default();
+        o.view.azimuth = -45.0;
+        o.view.width = 640;
+        o.features = vec![LineKind::Silhouette, LineKind::Pit];
+        o.graph = GraphKind::Directed;
+        let v = serde_json::to_value(&o).unwrap();
+        assert_eq!(v["view"], serde_json::json!([-45.0, 20.0]));
+        assert_eq!(v["size"], serde_json::json!([640, 1024]));
+        assert_eq!(v["features"], serde_json::json!(["silhouette", "pit"]));
+        assert_eq!(v["graph"], "directed");
+        assert_eq!(v["cap-threshold"], 4.0);
+        assert_eq!(serde_json::from_value::<MeshOptions>(v).unwrap(), o);
+        let partial: MeshOptions =
+            serde_json::from_value(serde_json::json!({"fov": 50.0})).unwrap();
+        assert_eq!(partial.view.fov, 50.0);
+        assert_eq!(partial.view.width, 1024);
+        assert_eq!(partial.order, 3);
+    }
 }
