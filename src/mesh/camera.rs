@@ -1,5 +1,5 @@
 //! The camera, defined exactly so that another tool can reproduce a view
-//! (DESIGN.md, "Camera (mesh input)").
+//! (docs/ARCHITECTURE.md, "Camera (mesh input)").
 //!
 //! Centre c = centre of the bounding box of the vertices that faces use;
 //! R = the largest distance from c to such a vertex. The eye is
@@ -161,7 +161,7 @@ pub fn bounds(mesh: &TriMesh) -> ([f64; 3], f64) {
 }
 
 impl Camera {
-    /// The camera of DESIGN.md for a mesh with bounding-box centre `centre`
+    /// The camera of docs/ARCHITECTURE.md for a mesh with bounding-box centre `centre`
     /// and radius `radius` (a zero radius is treated as 1).
     pub fn frame(centre: [f64; 3], radius: f64, view: &View) -> Camera {
         let r = if radius > 0.0 { radius } else { 1.0 };

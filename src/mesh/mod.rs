@@ -4,7 +4,7 @@
 //!
 //! The stages, one module each: [`load`] (OBJ → welded [`TriMesh`]),
 //! [`halfedge`] (adjacency and normals), [`curvature`] (w_i, §3.1),
-//! [`camera`] (the exact view of DESIGN.md), [`features`] (edge types,
+//! [`camera`] (the exact view of docs/ARCHITECTURE.md), [`features`] (edge types,
 //! §3.1), [`chain`] (§3.2), [`zbuffer`] and [`visibility`] (§3.5),
 //! [`weight`] (§3.3), the B-spline of [`crate::curve::bspline`] (§3.4) and
 //! [`source`] (the shaded `source` layer).
@@ -269,7 +269,7 @@ pub fn draw_mesh_bytes(bytes: &[u8], name: &str, opts: &MeshOptions) -> Result<M
     draw_trimesh(&mesh, report, name, opts)
 }
 
-/// Draws a loaded mesh with the framed camera of DESIGN.md.
+/// Draws a loaded mesh with the framed camera of docs/ARCHITECTURE.md.
 pub fn draw_trimesh(
     mesh: &TriMesh,
     report: LoadReport,
