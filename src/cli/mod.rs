@@ -2,12 +2,13 @@
 //! fewlines that prints.
 
 pub mod guide;
+pub mod help;
 pub mod image;
 pub mod mesh;
 pub mod output;
 pub mod pipeline_args;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Photographs and 3D meshes into editable, layered line drawings.
@@ -36,7 +37,10 @@ pub enum Command {
 /// 0 on success, 1 on a failure while working, 2 on bad usage or input.
 pub fn main() -> ExitCode {
     quiet_headless_vulkan();
-    let cli = match Cli::try_parse() {
+    let parsed = help::with_defaults(Cli::command())
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
