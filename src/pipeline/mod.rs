@@ -196,6 +196,11 @@ impl ImagePipeline {
     /// (the options record, the backend that ran, the guidance radius).
     pub fn drawing(&mut self) -> Result<Drawing> {
         self.run()?;
+        Ok(self.assemble())
+    }
+
+    /// The drawing of the strokes the last run selected (none before a run).
+    fn assemble(&self) -> Drawing {
         let strokes = self.strokes.as_ref().map_or(Vec::new(), |s| s.1.clone());
         let mut stored = self.options.clone();
         if self.guidance.is_some() {
@@ -203,7 +208,7 @@ impl ImagePipeline {
         }
         let mut parameters = serde_json::to_value(&stored).unwrap_or_default();
         parameters["backend"] = self.report.used().into();
-        Ok(Drawing {
+        Drawing {
             width: self.width as u32,
             height: self.height as u32,
             strokes,
@@ -217,7 +222,7 @@ impl ImagePipeline {
                 seed: 0,
             },
             guides: Vec::new(),
-        })
+        }
     }
 
     /// Every intermediate result of the last run, once it has run.
@@ -352,34 +357,13 @@ impl ImagePipeline {
 pub fn draw_image(image: &DynamicImage, opts: &ImageOptions) -> Drawing {
     let mut p = ImagePipeline::new(image, opts.backend);
     p.set_options(opts.clone());
-    match p.drawing() {
-        Ok(d) => d,
-        Err(_) => {
-            let mut cpu = ImagePipeline::new(image, Backend::Cpu);
-            cpu.set_options(opts.clone());
-            // The CPU stages cannot fail.
-            cpu.drawing().unwrap_or_else(|_| unreachable_drawing())
-        }
+    if p.run().is_err() {
+        // Only the GPU can fail; on the CPU every stage runs.
+        p = ImagePipeline::new(image, Backend::Cpu);
+        p.set_options(opts.clone());
+        let _ = p.run();
     }
-}
-
-/// An empty drawing, for the branch that cannot be taken.
-fn unreachable_drawing() -> Drawing {
-    Drawing {
-        width: 0,
-        height: 0,
-        strokes: Vec::new(),
-        source: SourceImage::None,
-        provenance: Provenance {
-            generator: String::new(),
-            input_kind: "image".into(),
-            source: String::new(),
-            parameters: serde_json::Value::Null,
-            output: None,
-            seed: 0,
-        },
-        guides: Vec::new(),
-    }
+    p.assemble()
 }
 
 #[cfg(test)]
