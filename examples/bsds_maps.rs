@@ -6,9 +6,9 @@
 //!
 //! `cargo run --release --example bsds_maps -- OUT IMAGE...`
 
-use fewlines::raster::{
-    colour, drawing_from_stages, load, run_from_gradient, run_stages, ImageOptions,
-};
+use fewlines::pipeline::{backend::Backend, ImagePipeline};
+use fewlines::raster::colour::GradientKind;
+use fewlines::raster::ImageOptions;
 use image::{GrayImage, Luma};
 use kurbo::PathEl;
 use rayon::prelude::*;
@@ -32,20 +32,20 @@ fn draw(path: &Path, out: &Path) {
         ..ImageOptions::default()
     };
     // Experiment knobs: FL_KEEP=1 keeps strokes below f_l, FL_FOCUS=1 keeps
-    // blurred ones.
+    // blurred ones, FL_LUMINANCE=1 takes the paper's gradient.
     if std::env::var_os("FL_KEEP").is_some() {
-        opts.strokes.keep_details = true;
+        opts.keep_details = true;
     }
     if std::env::var_os("FL_FOCUS").is_some() {
-        opts.strokes.focus_high = 2.0;
+        opts.focus.1 = 2.0;
     }
-    let stages = if std::env::var_os("FL_COLOUR").is_some() {
-        let g = colour::colour_gradient(&colour::lab_planes(&img), w, h);
-        run_from_gradient(load::luminance(&img), g, &opts)
-    } else {
-        run_stages(load::luminance(&img), w, h, &opts).expect("cpu run")
-    };
-    let drawing = drawing_from_stages(&stages, &opts);
+    if std::env::var_os("FL_LUMINANCE").is_some() {
+        opts.gradient = GradientKind::Luminance;
+    }
+    let mut pipeline = ImagePipeline::new(&img, Backend::Cpu);
+    pipeline.set_options(opts);
+    let drawing = pipeline.drawing().expect("cpu run");
+    let stages = pipeline.stages().expect("ran");
     let id = path.file_stem().unwrap().to_string_lossy().to_string();
     for (k, &t) in THRESHOLDS.iter().enumerate() {
         let mut map = GrayImage::new(w as u32, h as u32);

@@ -2,8 +2,10 @@
 //! strokes are known: closed outlines, crossings, junctions, gaps, a grid of
 //! disks on texture, and the nesting of stroke sets across T_h.
 
+use fewlines::pipeline::backend::Backend;
+use fewlines::pipeline::{draw_image, ImagePipeline};
 use fewlines::raster::link::Linking;
-use fewlines::raster::{self, draw_image, ImageOptions};
+use fewlines::raster::ImageOptions;
 use fewlines::Drawing;
 use image::{DynamicImage, GrayImage, Luma};
 use kurbo::{ParamCurve, ParamCurveArclen, Point};
@@ -55,8 +57,10 @@ fn off_line(p: Point, a: Point, d: (f64, f64)) -> f64 {
 /// about linking, and in a picture of two or three lines the relative
 /// feature scale (`raster::relative`) calls one of them the smallest.
 fn draw(img: &DynamicImage) -> Drawing {
-    let mut opts = ImageOptions::default();
-    opts.strokes.keep_details = true;
+    let opts = ImageOptions {
+        keep_details: true,
+        ..ImageOptions::default()
+    };
     draw_image(img, &opts)
 }
 
@@ -251,12 +255,13 @@ fn raising_t_h_only_removes_strokes() {
 #[test]
 fn paper_linking_gives_one_stroke_per_cluster() {
     let img = fixture("coffee.png");
-    let (w, h) = (img.width() as usize, img.height() as usize);
-    let opts = ImageOptions {
+    let mut paper = ImagePipeline::new(&img, Backend::Cpu);
+    paper.set_options(ImageOptions {
         linking: Linking::Paper,
         ..ImageOptions::default()
-    };
-    let stages = raster::run_stages(raster::load::luminance(&img), w, h, &opts).unwrap();
+    });
+    paper.run().unwrap();
+    let stages = paper.stages().unwrap();
     assert!(stages.clusters.len() > 5);
     let clusters = stages.clusters.iter().filter(|c| c.len() >= 2).count();
     assert_eq!(
@@ -264,13 +269,9 @@ fn paper_linking_gives_one_stroke_per_cluster() {
         clusters,
         "one path per cluster of two pixels or more"
     );
-    let contour = raster::run_stages(
-        raster::load::luminance(&img),
-        w,
-        h,
-        &ImageOptions::default(),
-    )
-    .unwrap();
-    assert!(contour.clusters.is_empty());
-    assert!(contour.paths.len() > stages.paths.len());
+    let mut contour = ImagePipeline::new(&img, Backend::Cpu);
+    contour.run().unwrap();
+    let stages = contour.stages().unwrap();
+    assert!(stages.clusters.is_empty());
+    assert!(stages.paths.len() > clusters);
 }

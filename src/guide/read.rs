@@ -2,20 +2,11 @@
 //! nothing outside the file loaded), the provenance and the embedded source
 //! that fewlines wrote, and the viewBox.
 
-use crate::{Error, Result};
+use crate::{Error, Provenance, Result};
 use base64::Engine;
 use std::path::Path;
 
-/// The Inkscape namespace, for layer labels and group modes.
-pub const INKSCAPE_NS: &str = "http://www.inkscape.org/namespaces/inkscape";
-/// The XLink namespace of `xlink:href`.
-pub const XLINK_NS: &str = "http://www.w3.org/1999/xlink";
-/// The SVG namespace.
-pub const SVG_NS: &str = "http://www.w3.org/2000/svg";
-/// The id of the `<metadata>` element holding the provenance JSON.
-pub const PROVENANCE_ID: &str = "fewlines-provenance";
-/// The id of the embedded source `<image>`.
-pub const SOURCE_IMAGE_ID: &str = "source-image";
+pub use crate::vocabulary::{INKSCAPE_NS, PROVENANCE_ID, SOURCE_IMAGE_ID, SVG_NS, XLINK_NS};
 /// Largest SVG file read, in bytes (1 GiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
 /// Largest number of XML nodes parsed.
@@ -102,9 +93,10 @@ pub fn by_id<'a, 'i>(
         .find(|n| n.is_element() && n.attribute("id") == Some(id))
 }
 
-/// The provenance JSON fewlines wrote into `<metadata id="fewlines-provenance">`,
-/// `Ok(None)` when there is none, and an error when it is there but broken.
-pub fn provenance(path: &Path, doc: &roxmltree::Document) -> Result<Option<serde_json::Value>> {
+/// The provenance fewlines wrote as JSON into `<metadata
+/// id="fewlines-provenance">`, read with serde; `Ok(None)` when there is
+/// none, and an error when it is there but broken.
+pub fn provenance(path: &Path, doc: &roxmltree::Document) -> Result<Option<Provenance>> {
     let Some(meta) = by_id(doc, PROVENANCE_ID) else {
         return Ok(None);
     };
@@ -125,7 +117,9 @@ pub fn provenance(path: &Path, doc: &roxmltree::Document) -> Result<Option<serde
             "the provenance metadata is not a JSON object",
         ));
     }
-    Ok(Some(value))
+    serde_json::from_value(value)
+        .map(Some)
+        .map_err(|e| Error::bad_input(path, format!("the provenance metadata is not valid: {e}")))
 }
 
 /// The bytes of the source image embedded as a `data:` URL in
@@ -258,7 +252,8 @@ mod tests {
         );
         let doc = parse(p, &text).unwrap();
         let prov = provenance(p, &doc).unwrap().unwrap();
-        assert_eq!(prov["seed"], 0);
+        assert_eq!(prov.seed, 0);
+        assert!(prov.output.is_none());
         assert_eq!(embedded_source(p, &doc).unwrap().unwrap(), b"hello");
         assert!(check_grid(p, &doc, 8, 6).is_ok());
         let err = check_grid(p, &doc, 16, 12).unwrap_err().to_string();

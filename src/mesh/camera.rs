@@ -1,5 +1,5 @@
 //! The camera, defined exactly so that another tool can reproduce a view
-//! (DESIGN.md, "Camera (mesh input)").
+//! (docs/ARCHITECTURE.md, "Camera (mesh input)").
 //!
 //! Centre c = centre of the bounding box of the vertices that faces use;
 //! R = the largest distance from c to such a vertex. The eye is
@@ -36,8 +36,10 @@ fn unit(a: V3) -> V3 {
     [a[0] / l, a[1] / l, a[2] / l]
 }
 
-/// What the user chooses about the view.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// What the user chooses about the view. Serialised by the command line's
+/// names: `view` [AZ, EL], `fov`, `ortho`, `size` [W, H].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
+#[serde(into = "ViewRecord", from = "ViewRecord")]
 pub struct View {
     /// Azimuth AZ in degrees (`--view AZ,EL`, default 30).
     pub azimuth: f64,
@@ -62,6 +64,46 @@ impl Default for View {
             ortho: false,
             width: 1024,
             height: 1024,
+        }
+    }
+}
+
+/// [`View`] as the options record stores it.
+#[derive(Clone, Copy, Serialize, serde::Deserialize)]
+#[serde(default)]
+struct ViewRecord {
+    view: (f64, f64),
+    fov: f64,
+    ortho: bool,
+    size: (u32, u32),
+}
+
+impl Default for ViewRecord {
+    fn default() -> Self {
+        View::default().into()
+    }
+}
+
+impl From<View> for ViewRecord {
+    fn from(v: View) -> Self {
+        ViewRecord {
+            view: (v.azimuth, v.elevation),
+            fov: v.fov,
+            ortho: v.ortho,
+            size: (v.width, v.height),
+        }
+    }
+}
+
+impl From<ViewRecord> for View {
+    fn from(r: ViewRecord) -> Self {
+        View {
+            azimuth: r.view.0,
+            elevation: r.view.1,
+            fov: r.fov,
+            ortho: r.ortho,
+            width: r.size.0,
+            height: r.size.1,
         }
     }
 }
@@ -119,7 +161,7 @@ pub fn bounds(mesh: &TriMesh) -> ([f64; 3], f64) {
 }
 
 impl Camera {
-    /// The camera of DESIGN.md for a mesh with bounding-box centre `centre`
+    /// The camera of docs/ARCHITECTURE.md for a mesh with bounding-box centre `centre`
     /// and radius `radius` (a zero radius is treated as 1).
     pub fn frame(centre: [f64; 3], radius: f64, view: &View) -> Camera {
         let r = if radius > 0.0 { radius } else { 1.0 };

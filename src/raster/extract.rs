@@ -1,8 +1,7 @@
 //! Stroke extraction (§4.2.2): the farthest pair of a cluster and the
 //! cheapest path between them under eq. (5).
 
-use super::cluster::{neighbours, Cluster};
-use super::corners::split_at_corners;
+use super::cluster::neighbours;
 use super::cost::link_cost;
 use super::ridge::Ridges;
 use std::cmp::Reverse;
@@ -15,79 +14,6 @@ pub struct PixelPath {
     pub pixels: Vec<usize>,
     /// Whether the path is a closed loop (its last pixel joins its first).
     pub closed: bool,
-}
-
-/// Extracts the strokes of one cluster. The main stroke runs between the
-/// cluster's farthest pair of pixels along the cheapest path under eq. (5).
-/// If a second path joins the pair away from the first, the cluster is a
-/// loop and the stroke is closed. With `branches`, the pixels left away from
-/// the stroke are extracted again, for every remaining part of at least
-/// `min_pixels` pixels that holds a pixel with L ≥ T_h (`seed`), as a
-/// cluster must: a cluster shaped like a T gives two strokes, while weak
-/// ridges that hang on a strong one do not become strokes of their own.
-/// (The paper keeps one stroke a cluster.)
-pub fn extract_strokes(
-    cluster: &Cluster,
-    ridges: &Ridges,
-    branches: Option<Branches>,
-    scratch: &mut Scratch,
-) -> Vec<PixelPath> {
-    let mut paths = Vec::new();
-    let mut work = vec![cluster.clone()];
-    while let Some(part) = work.pop() {
-        if part.len() < 2 {
-            continue;
-        }
-        let Some(path) = main_path(&part, ridges, scratch) else {
-            continue;
-        };
-        if let Some(rule) = branches {
-            let w = ridges.width;
-            scratch.mark(&part, 1);
-            // Remove the stroke and a one-pixel band around it.
-            for &p in &path.pixels {
-                scratch.mark_one(p, 0);
-                for q in neighbours(p, w, ridges.height) {
-                    scratch.mark_one(q, 0);
-                }
-            }
-            for rest in scratch.components(&part, ridges) {
-                let seeded = rest.iter().any(|&i| rule.likelihood[i] >= rule.seed);
-                if rest.len() >= rule.min_pixels && seeded {
-                    work.push(rest);
-                }
-            }
-            scratch.clear(&part);
-        }
-        paths.push(path);
-    }
-    let w = ridges.width;
-    paths
-        .iter()
-        .flat_map(|path| {
-            let points: Vec<[f32; 2]> = path
-                .pixels
-                .iter()
-                .map(|&i| [(i % w) as f32, (i / w) as f32])
-                .collect();
-            split_at_corners(path, &points, CORNER_TURN_DEG)
-        })
-        .collect()
-}
-
-/// Paths are cut where they turn by more than this many degrees over
-/// ±4 pixels (see [`super::corners`]).
-pub const CORNER_TURN_DEG: f32 = 75.0;
-
-/// Which leftovers of a cluster become strokes of their own.
-#[derive(Clone, Copy)]
-pub struct Branches<'a> {
-    /// The likelihood field.
-    pub likelihood: &'a [f32],
-    /// T_h: a leftover needs a pixel at least this strong.
-    pub seed: f32,
-    /// A leftover needs at least this many pixels (T_c).
-    pub min_pixels: usize,
 }
 
 /// The stroke of one cluster as the paper extracts it (§4.2.2): the
@@ -271,32 +197,6 @@ impl Scratch {
     fn clear(&mut self, part: &[usize]) {
         self.mark(part, 0);
     }
-
-    /// Connected parts of the still-marked pixels of `part`.
-    fn components(&mut self, part: &[usize], ridges: &Ridges) -> Vec<Vec<usize>> {
-        let mut out = Vec::new();
-        for &start in part {
-            if self.mask[start] != 1 {
-                continue;
-            }
-            let mut comp = vec![start];
-            self.mask[start] = 2;
-            let mut k = 0;
-            while k < comp.len() {
-                let i = comp[k];
-                k += 1;
-                for j in neighbours(i, ridges.width, ridges.height) {
-                    if self.mask[j] == 1 {
-                        self.mask[j] = 2;
-                        comp.push(j);
-                    }
-                }
-            }
-            comp.sort_unstable();
-            out.push(comp);
-        }
-        out
-    }
 }
 
 /// An f32 with a total order, for the priority queue.
@@ -320,14 +220,6 @@ impl Ord for Ordered {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn branches(l: &[f32]) -> Branches<'_> {
-        Branches {
-            likelihood: l,
-            seed: 0.1,
-            min_pixels: 6,
-        }
-    }
 
     fn ridges_with(
         w: usize,
@@ -355,8 +247,7 @@ mod tests {
         let pixels: Vec<usize> = (2..28).flat_map(|x| [5 * w + x, 6 * w + x]).collect();
         let r = ridges_with(w, 12, &pixels, |_| [0.0, 1.0]);
         let mut s = Scratch::new(w * 12);
-        let l = vec![1.0; w * 12];
-        let paths = extract_strokes(&pixels, &r, Some(branches(&l)), &mut s);
+        let paths: Vec<PixelPath> = main_path(&pixels, &r, &mut s).into_iter().collect();
         assert_eq!(paths.len(), 1);
         assert!(!paths[0].closed);
         let xs: Vec<usize> = paths[0].pixels.iter().map(|p| p % w).collect();
@@ -386,8 +277,7 @@ mod tests {
             [x / d, y / d]
         });
         let mut s = Scratch::new(w * h);
-        let l = vec![1.0; w * h];
-        let paths = extract_strokes(&pixels, &r, Some(branches(&l)), &mut s);
+        let paths: Vec<PixelPath> = main_path(&pixels, &r, &mut s).into_iter().collect();
         assert_eq!(paths.len(), 1);
         assert!(paths[0].closed);
         let p = &paths[0].pixels;
@@ -401,34 +291,6 @@ mod tests {
         assert!(
             (length - circumference).abs() < 0.1 * circumference,
             "{length}"
-        );
-    }
-
-    #[test]
-    fn a_tee_gives_two_strokes_with_branches_and_one_without() {
-        let w = 40;
-        let mut pixels: Vec<usize> = (2..38).map(|x| 5 * w + x).collect();
-        pixels.extend((6..30).map(|y| y * w + 20));
-        pixels.sort_unstable();
-        let r = ridges_with(w, 32, &pixels, |p| {
-            if p / w == 5 {
-                [0.0, 1.0]
-            } else {
-                [1.0, 0.0]
-            }
-        });
-        let mut s = Scratch::new(w * 32);
-        let mut l = vec![1.0; w * 32];
-        assert_eq!(
-            extract_strokes(&pixels, &r, Some(branches(&l)), &mut s).len(),
-            2
-        );
-        assert_eq!(extract_strokes(&pixels, &r, None, &mut s).len(), 1);
-        // A weak stem is no stroke of its own.
-        (6..30).for_each(|y| l[y * w + 20] = 0.05);
-        assert_eq!(
-            extract_strokes(&pixels, &r, Some(branches(&l)), &mut s).len(),
-            1
         );
     }
 }

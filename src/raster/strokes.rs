@@ -5,13 +5,13 @@
 use super::extract::PixelPath;
 use super::fields::Fields;
 use super::link::salience::salience;
-use super::relative::Relative;
 use super::ridge::Ridges;
 use crate::curve::{catmull_rom, sampling::sample_points};
 use crate::{LineKind, Stroke, StrokeAttributes};
 use kurbo::Point;
 
-/// How strokes are kept and drawn (§5.2–5.3, §8).
+/// How strokes are kept and drawn (§5.2–5.3, §8); the defaults are
+/// [`super::options::ImageOptions`]'s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StrokeParams {
     /// T_c: strokes shorter than this many pixels are removed (default 12).
@@ -31,21 +31,6 @@ pub struct StrokeParams {
     pub max_width: f32,
     /// Draw strokes below f_l at `min_width` instead of omitting them.
     pub keep_details: bool,
-}
-
-impl Default for StrokeParams {
-    fn default() -> Self {
-        StrokeParams {
-            min_length: 12.0,
-            detail_low: 0.45,
-            detail_high: 0.7,
-            focus_low: 0.2,
-            focus_high: 0.6,
-            min_width: 0.6,
-            max_width: 2.5,
-            keep_details: false,
-        }
-    }
 }
 
 /// Where `v` lies between `lo` and `hi`, clamped to [0, 1].
@@ -72,13 +57,11 @@ pub fn stroke_opacity(b: f32, p: &StrokeParams) -> f32 {
 }
 
 /// Turns a pixel path into a stroke, or `None` if it is shorter than T_c,
-/// below f_l (unless kept) or fully transparent; f is judged `relative` to
-/// the image ([`super::relative`]).
+/// below f_l (unless kept) or fully transparent.
 pub fn build_stroke(
     path: &PixelPath,
     ridges: &Ridges,
     fields: &Fields,
-    relative: &Relative,
     p: &StrokeParams,
 ) -> Option<Stroke> {
     let w = ridges.width;
@@ -112,7 +95,6 @@ pub fn build_stroke(
         .map(|&i| fields.feature_scale[i])
         .sum::<f32>()
         / count;
-    let f = relative.feature_scale.apply(f);
     let b = path
         .pixels
         .iter()

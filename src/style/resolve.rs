@@ -246,8 +246,10 @@ mod tests {
                 input_kind: "mesh".into(),
                 source: "t".into(),
                 parameters: serde_json::Value::Null,
+                output: None,
                 seed: 0,
             },
+            guides: Vec::new(),
         }
     }
 

@@ -54,7 +54,8 @@ impl Linking {
 }
 
 /// ρ of the contour tracing: a chain stops where L falls below this share of
-/// its seed's L (hysteresis relative to the chain, §4.2.1).
+/// the mean L of its last few pixels (hysteresis relative to the chain,
+/// §4.2.1).
 pub const CONTINUATION: f32 = 0.25;
 
 /// Thresholds of linking.
