@@ -30,7 +30,7 @@ fn main() {
     lap("fields");
     let r = ridge::find_ridges(&f.likelihood, w, h, opts.ridge_low);
     lap("ridges");
-    let params = opts.cluster_params();
+    let params = opts.link_params().cluster_params();
     let c = cluster::cluster_ridges(&r, &f.likelihood, &params);
     lap("clusters");
     let mut scratch = extract::Scratch::new(w * h);

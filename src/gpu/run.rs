@@ -468,7 +468,7 @@ impl Gpu {
         if planes.luminance.len() != n {
             return Err(GpuError::new("luminance does not match the frame's size"));
         }
-        if let Some(lab) = &planes.lab {
+        if let Some(lab) = planes.colour() {
             if lab.iter().any(|c| c.len() != n) {
                 return Err(GpuError::new("CIELAB planes do not match the frame's size"));
             }
@@ -476,7 +476,7 @@ impl Gpu {
         self.queue
             .write_buffer(&frame.lum, 0, bytemuck::cast_slice(&planes.luminance));
         frame.colour = false;
-        if let Some(lab) = &planes.lab {
+        if let Some(lab) = planes.colour() {
             let buffers = frame.lab.get_or_insert_with(|| {
                 self.lab_buffers(
                     frame.width,

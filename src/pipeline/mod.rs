@@ -87,8 +87,8 @@ struct FieldsOut {
 
 /// A staged run of the image pipeline over one image (see the module docs).
 pub struct ImagePipeline {
-    /// Luminance and CIELAB (the CIELAB planes are set aside while a
-    /// luminance gradient is computed).
+    /// Luminance and CIELAB; `planes.gradient` is set from the options
+    /// before each fields run.
     planes: Planes,
     width: usize,
     height: usize,
@@ -267,11 +267,7 @@ impl ImagePipeline {
         let ridge_low = guide.is_none().then_some(stages::ridges_key(&self.options));
         let asked = self.backend;
         let mut report = BackendReport::default();
-        // Planes without CIELAB give the luminance gradient.
-        let lab = match key.gradient {
-            GradientKind::Luminance => self.planes.lab.take(),
-            GradientKind::Colour => None,
-        };
+        self.planes.gradient = key.gradient;
         let gpu = backend::try_gpu(
             asked,
             &self.planes,
@@ -280,14 +276,7 @@ impl ImagePipeline {
             guide.as_ref(),
             ridge_low,
             &mut report,
-        );
-        let gpu = match gpu {
-            Ok(g) => g,
-            Err(e) => {
-                self.planes.lab = self.planes.lab.take().or(lab);
-                return Err(e);
-            }
-        };
+        )?;
         let out = match gpu {
             Some(out) => {
                 let mut fields = out.fields;
@@ -313,9 +302,6 @@ impl ImagePipeline {
                 }
             }
         };
-        if lab.is_some() {
-            self.planes.lab = lab;
-        }
         if asked != Backend::Cpu {
             self.report = report;
         }

@@ -50,13 +50,15 @@ impl GradientKind {
 }
 
 /// The image planes the pipeline starts from: luminance always (guidance
-/// and debugging use it), CIELAB where the gradient is a colour one.
+/// and debugging use it), CIELAB where the gradient can be a colour one.
 #[derive(Clone, Debug)]
 pub struct Planes {
     /// Luminance in [0, 1].
     pub luminance: Vec<f32>,
-    /// L*, a*, b* divided by 100, for [`GradientKind::Colour`].
+    /// L*, a*, b* divided by 100.
     pub lab: Option<[Vec<f32>; 3]>,
+    /// Which gradient to take: colour needs `lab`.
+    pub gradient: GradientKind,
 }
 
 impl Planes {
@@ -65,13 +67,21 @@ impl Planes {
         Planes {
             luminance: luminance(image),
             lab: (kind == GradientKind::Colour).then(|| lab_planes(image)),
+            gradient: kind,
         }
     }
 
+    /// The CIELAB planes if the gradient is a colour one.
+    pub fn colour(&self) -> Option<&[Vec<f32>; 3]> {
+        self.lab
+            .as_ref()
+            .filter(|_| self.gradient == GradientKind::Colour)
+    }
+
     /// The gradient of these planes on the CPU: the colour gradient where
-    /// there are CIELAB planes, else the luminance's Sobel gradient.
+    /// [`Planes::colour`] gives planes, else the luminance's Sobel gradient.
     pub fn gradient(&self, width: usize, height: usize) -> Gradient {
-        match &self.lab {
+        match self.colour() {
             Some(lab) => colour_gradient(lab, width, height),
             None => sobel(&self.luminance, width, height),
         }
@@ -83,6 +93,7 @@ impl From<Vec<f32>> for Planes {
         Planes {
             luminance,
             lab: None,
+            gradient: GradientKind::Luminance,
         }
     }
 }

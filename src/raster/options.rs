@@ -8,7 +8,6 @@
 //! ([`ImageOptions::field_params`], [`ImageOptions::stroke_params`], …), so
 //! a staged caller can tell which stages a change of options invalidates.
 
-use super::cluster::ClusterParams;
 use super::colour::GradientKind;
 use super::fields::FieldParams;
 use super::link::{LinkParams, Linking};
@@ -232,16 +231,6 @@ impl ImageOptions {
             high: self.ridge_high,
             low: self.ridge_low,
             bridge: self.large_kernel,
-        }
-    }
-
-    /// Clustering's thresholds and gap bridging (§4.2.1).
-    pub fn cluster_params(&self) -> ClusterParams {
-        ClusterParams {
-            high: self.ridge_high,
-            low: self.ridge_low,
-            bridge_radius: self.large_kernel,
-            bridge_cost: self.large_kernel,
         }
     }
 

@@ -4,13 +4,13 @@
 //! and keeps their outputs; the `*_key` functions name what each stage
 //! depends on, so it re-runs a stage only when that changed.
 
-use super::cluster::{self, Cluster};
 use super::colour::Planes;
 use super::extract::PixelPath;
 use super::fields::{self, FieldParams, Fields};
 use super::gradient::Gradient;
 use super::guidance::{self, GuidanceField};
-use super::link::{self, LinkParams, Linking};
+pub use super::link::Linked;
+use super::link::{self, LinkParams};
 use super::options::ImageOptions;
 use super::ridge::{self, Ridges};
 use super::strokes::{self, StrokeParams};
@@ -66,32 +66,10 @@ pub fn link_key(opts: &ImageOptions) -> LinkKey {
     opts.link_params()
 }
 
-/// What linking produced: the pixel paths strokes are made from, and the
-/// clusters they came from (`--linking paper`, for `--debug-dir`).
-#[derive(Clone, Debug, Default)]
-pub struct Linked {
-    /// Ridge pixel clusters (§4.2.1); empty for contour linking.
-    pub clusters: Vec<Cluster>,
-    /// Ordered pixel paths, one per future stroke.
-    pub paths: Vec<PixelPath>,
-}
-
 /// The linking stage ([`super::link`]): contour chains kept by salience, or
 /// the paper's clusters (§4.2.1) with one path each (§4.2.2).
 pub fn link(ridges: &Ridges, fields: &Fields, opts: &ImageOptions) -> Linked {
-    let key = link_key(opts);
-    match key.linking {
-        Linking::Contour => Linked {
-            clusters: Vec::new(),
-            paths: link::link(ridges, &fields.likelihood, &key),
-        },
-        Linking::Paper => {
-            let clusters =
-                cluster::cluster_ridges(ridges, &fields.likelihood, &opts.cluster_params());
-            let paths = link::paper_paths(&clusters, ridges);
-            Linked { clusters, paths }
-        }
-    }
+    link::link(ridges, &fields.likelihood, &link_key(opts))
 }
 
 /// What stroke selection depends on besides the paths, ridges and fields.

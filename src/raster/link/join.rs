@@ -3,9 +3,10 @@
 //! seed can meet a stronger chain's end head on, or two halves of a line
 //! can stop on either side of a crossing line.
 
+use super::super::cluster::line_pixels;
 use super::super::cost::link_cost;
 use super::super::ridge::Ridges;
-use super::trace::{line_pixels, Chain};
+use super::trace::Chain;
 
 /// Least |n_i·n_j| of two chain ends that may join (30°).
 const LIKE_NORMALS: f32 = 0.866;

@@ -72,8 +72,18 @@ pub struct LinkParams {
     pub bridge: f32,
 }
 
+/// What linking produced: the pixel paths strokes are made from, and for
+/// [`Linking::Paper`] the clusters they came from (for `--debug-dir`).
+#[derive(Clone, Debug, Default)]
+pub struct Linked {
+    /// Ridge pixel clusters (§4.2.1); empty for contour linking.
+    pub clusters: Vec<Cluster>,
+    /// Ordered pixel paths, one per future stroke.
+    pub paths: Vec<PixelPath>,
+}
+
 /// Links the ridge pixels of `likelihood` into pixel paths.
-pub fn link(ridges: &Ridges, likelihood: &[f32], params: &LinkParams) -> Vec<PixelPath> {
+pub fn link(ridges: &Ridges, likelihood: &[f32], params: &LinkParams) -> Linked {
     match params.linking {
         Linking::Contour => {
             let trace = TraceParams {
@@ -81,27 +91,36 @@ pub fn link(ridges: &Ridges, likelihood: &[f32], params: &LinkParams) -> Vec<Pix
                 continuation: CONTINUATION,
                 bridge: params.bridge,
             };
-            trace_chains(ridges, likelihood, &trace)
+            let paths = trace_chains(ridges, likelihood, &trace)
                 .into_iter()
                 .filter(|c| salience::salience(&c.pixels, likelihood) >= params.high)
                 .map(|c| PixelPath {
                     pixels: c.pixels,
                     closed: c.closed,
                 })
-                .collect()
+                .collect();
+            Linked {
+                clusters: Vec::new(),
+                paths,
+            }
         }
         Linking::Paper => {
-            let clusters = cluster_ridges(
-                ridges,
-                likelihood,
-                &ClusterParams {
-                    high: params.high,
-                    low: params.low,
-                    bridge_radius: params.bridge,
-                    bridge_cost: params.bridge,
-                },
-            );
-            paper_paths(&clusters, ridges)
+            let clusters = cluster_ridges(ridges, likelihood, &params.cluster_params());
+            let paths = paper_paths(&clusters, ridges);
+            Linked { clusters, paths }
+        }
+    }
+}
+
+impl LinkParams {
+    /// The paper's clustering thresholds (§4.2.1): T_h, T_l, and h_b as the
+    /// bridging radius and largest bridge cost.
+    pub fn cluster_params(&self) -> ClusterParams {
+        ClusterParams {
+            high: self.high,
+            low: self.low,
+            bridge_radius: self.bridge,
+            bridge_cost: self.bridge,
         }
     }
 }

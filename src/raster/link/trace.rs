@@ -23,6 +23,7 @@
 //! Seeds are taken in order of falling L (ties by pixel index) and the
 //! tracing is sequential, so the chains are the same on every run.
 
+use super::super::cluster::{line_pixels, neighbours};
 use super::super::cost::link_cost;
 use super::super::ridge::Ridges;
 use super::join::join_ends;
@@ -324,36 +325,4 @@ impl Tracer<'_> {
         }
         best.map(|(_, q)| q)
     }
-}
-
-/// The 8-neighbours of pixel `i` inside a `w`×`h` image.
-pub fn neighbours(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
-    let (x, y) = ((i % w) as isize, (i / w) as isize);
-    (-1..=1isize)
-        .flat_map(move |dy| (-1..=1isize).map(move |dx| (dx, dy)))
-        .filter(|&(dx, dy)| dx != 0 || dy != 0)
-        .filter_map(move |(dx, dy)| {
-            let (nx, ny) = (x + dx, y + dy);
-            (nx >= 0 && ny >= 0 && nx < w as isize && ny < h as isize)
-                .then(|| ny as usize * w + nx as usize)
-        })
-}
-
-/// The pixels on the straight line from `a` to `b` (both included).
-pub fn line_pixels(a: usize, b: usize, w: usize) -> Vec<usize> {
-    let (ax, ay) = ((a % w) as f32, (a / w) as f32);
-    let (bx, by) = ((b % w) as f32, (b / w) as f32);
-    let steps = (bx - ax).abs().max((by - ay).abs()).ceil() as usize;
-    (0..=steps)
-        .map(|k| {
-            let t = if steps == 0 {
-                0.0
-            } else {
-                k as f32 / steps as f32
-            };
-            let x = (ax + (bx - ax) * t).round() as usize;
-            let y = (ay + (by - ay) * t).round() as usize;
-            y * w + x
-        })
-        .collect()
 }
