@@ -3,37 +3,15 @@
 //! disks on texture, and the nesting of stroke sets across T_h.
 
 use fewlines::pipeline::backend::Backend;
+mod common;
+
+use common::picture;
 use fewlines::pipeline::{draw_image, ImagePipeline};
 use fewlines::raster::link::Linking;
 use fewlines::raster::ImageOptions;
 use fewlines::Drawing;
-use image::{DynamicImage, GrayImage, Luma};
+use image::DynamicImage;
 use kurbo::{ParamCurve, ParamCurveArclen, Point};
-
-/// A grey picture of `f` (values in [0, 1]) at pixel centres, 4×4
-/// supersampled, plus uniform noise of ±`noise` from a fixed generator.
-fn picture(w: u32, h: u32, noise: f32, f: impl Fn(f32, f32) -> f32) -> DynamicImage {
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-    };
-    DynamicImage::ImageLuma8(GrayImage::from_fn(w, h, |x, y| {
-        let mut sum = 0.0;
-        for sy in 0..4 {
-            for sx in 0..4 {
-                sum += f(
-                    x as f32 + (sx as f32 + 0.5) / 4.0,
-                    y as f32 + (sy as f32 + 0.5) / 4.0,
-                );
-            }
-        }
-        let v = sum / 16.0 + noise * next();
-        Luma([(v.clamp(0.0, 1.0) * 255.0).round() as u8])
-    }))
-}
 
 /// Points along a stroke's curve, 20 per segment.
 fn points(s: &fewlines::Stroke) -> Vec<Point> {

@@ -1,26 +1,17 @@
 //! The image pipeline end to end on synthetic pictures whose answer is known.
 
+mod common;
+
 use fewlines::pipeline::backend::Backend;
 use fewlines::pipeline::{draw_image, ImagePipeline};
 use fewlines::raster::ImageOptions;
 use fewlines::{Drawing, LineKind};
-use image::{DynamicImage, GrayImage, Luma};
+use image::DynamicImage;
 use kurbo::{ParamCurve, Point};
 
+/// A noise-free supersampled picture of `f`.
 fn gray(w: u32, h: u32, f: impl Fn(f32, f32) -> f32) -> DynamicImage {
-    // 4×4 supersampling of f at pixel-centre coordinates.
-    DynamicImage::ImageLuma8(GrayImage::from_fn(w, h, |x, y| {
-        let mut sum = 0.0;
-        for sy in 0..4 {
-            for sx in 0..4 {
-                sum += f(
-                    x as f32 + (sx as f32 + 0.5) / 4.0,
-                    y as f32 + (sy as f32 + 0.5) / 4.0,
-                );
-            }
-        }
-        Luma([(sum / 16.0 * 255.0).round() as u8])
-    }))
+    common::picture(w, h, 0.0, f)
 }
 
 fn disk_image() -> DynamicImage {

@@ -67,3 +67,28 @@ pub fn element_text<'a>(text: &'a str, id: &str) -> &'a str {
         .range();
     &text[r]
 }
+
+/// A grey picture of `f` (values in [0, 1]) at pixel centres, 4×4
+/// supersampled, plus uniform noise of ±`noise` from a fixed generator.
+pub fn picture(w: u32, h: u32, noise: f32, f: impl Fn(f32, f32) -> f32) -> image::DynamicImage {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+    };
+    image::DynamicImage::ImageLuma8(image::GrayImage::from_fn(w, h, |x, y| {
+        let mut sum = 0.0;
+        for sy in 0..4 {
+            for sx in 0..4 {
+                sum += f(
+                    x as f32 + (sx as f32 + 0.5) / 4.0,
+                    y as f32 + (sy as f32 + 0.5) / 4.0,
+                );
+            }
+        }
+        let v = sum / 16.0 + noise * next();
+        image::Luma([(v.clamp(0.0, 1.0) * 255.0).round() as u8])
+    }))
+}
