@@ -31,7 +31,7 @@ const GAMMA: f32 = 1.4142135;           // fit::GAMMA = √2
 const MIN_SHORT_RADIUS: f32 = 1.0;      // fit::MIN_SHORT_RADIUS
 const NO_LINE_ERROR: f32 = 1.0;         // fields::NO_LINE_ERROR
 const BETA: f32 = 3.5;                  // fields::BETA, eq. (6)
-const FEATURE_SCALE_GAIN: f32 = 10.0;   // fields::FEATURE_SCALE_GAIN, eq. (10)
+const FEATURE_SCALE_GAIN: f32 = 5.0;    // fields::FEATURE_SCALE_GAIN, eq. (10)
 const FRAC_2_PI: f32 = 0.63661977;
 const RIDGE_NOISE_FLOOR: f32 = 0.02;    // ridge::RIDGE_NOISE_FLOOR
 const BIG: f32 = 3.4028235e38;          // f32::MAX, the empty reduction

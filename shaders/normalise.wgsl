@@ -1,5 +1,7 @@
-// Min–max normalisation of the three fields (§8, `fields::normalise`):
-// ranges[1..4] hold the extremes of L, b and f; a constant field becomes 0.
+// Min–max normalisation of the likelihood (§8, `fields::normalise`):
+// ranges[1] holds the extremes of L; a constant field becomes 0. b and f
+// stay absolute (eqs. (6), (10) give [0, 1]; `fields` says why): they are
+// only clamped, which leaves every value the resolve pass wrote as it is.
 
 @group(0) @binding(0) var<uniform> p: Params;
 @group(0) @binding(1) var<storage, read> ranges: array<Range>;
@@ -23,6 +25,6 @@ fn normalise(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let i = id.y * p.width + id.x;
     likelihood[i] = norm(likelihood[i], ranges[1]);
-    blur[i] = norm(blur[i], ranges[2]);
-    scale[i] = norm(scale[i], ranges[3]);
+    blur[i] = clamp(blur[i], 0.0, 1.0);
+    scale[i] = clamp(scale[i], 0.0, 1.0);
 }

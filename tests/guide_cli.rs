@@ -250,14 +250,14 @@ fn centre_lines_along(text: &str, y: f64) -> usize {
 fn image_takes_guidance_from_any_svg_on_its_pixel_grid() {
     let dir = tempfile::tempdir().unwrap();
     let (plain, guided) = (dir.path().join("plain.svg"), dir.path().join("guided.svg"));
-    // T_h between the weak step's salience without guides (about 0.05) and
-    // with them (about 0.1).
+    // T_h between the weak step's salience without guides (about 0.08) and
+    // with them (about 0.16).
     let base = [
         "image",
         SOURCE,
         "--keep-details",
         "--ridge-high",
-        "0.07",
+        "0.12",
         "-o",
     ];
     assert!(fewlines(&[&base[..], &[s(&plain)]].concat())

@@ -23,9 +23,9 @@ fn rerun(text: &str) -> Rerun {
     let edited = guide::Edited::parse(Path::new("edited-inkscape.svg"), text, None).unwrap();
     let mut opts = edited.stored_options().unwrap();
     assert!(opts.keep_details);
-    // T_h between the weak step's salience without guides (about 0.05) and
-    // with them (about 0.1), as the fixture's T_l/T_h were for clusters.
-    opts.ridge_high = 0.07;
+    // T_h between the weak step's salience without guides (about 0.08) and
+    // with them (about 0.16), as the fixture's T_l/T_h were for clusters.
+    opts.ridge_high = 0.12;
     assert_eq!(opts.guide_radius_or_default(), 7.0);
     edited.rerun(&opts, &OutputSettings::default()).unwrap()
 }

@@ -90,7 +90,7 @@ mod tests {
         let mut cmd = with_defaults(crate::cli::Cli::command());
         let image = cmd.find_subcommand_mut("image").unwrap();
         let help = image.render_help().to_string();
-        assert!(help.contains("[default: 0.45,0.7]"), "{help}");
+        assert!(help.contains("[default: 0.4,0.7]"), "{help}");
         assert!(help.contains("[default: 3]") && help.contains("[default: ink]"));
         let mesh = cmd.find_subcommand_mut("mesh").unwrap();
         let help = mesh.render_help().to_string();

@@ -25,8 +25,6 @@ const REDUCE_GROUPS: u32 = 256;
 /// Slots of the ranges buffer.
 const SLOT_NORM: u32 = 0;
 const SLOT_L: u32 = 1;
-const SLOT_BLUR: u32 = 2;
-const SLOT_SCALE: u32 = 3;
 const SLOT_MAG: u32 = 4;
 const SLOTS: u64 = 5;
 
@@ -142,7 +140,7 @@ pub struct Frame {
     _partials: Buffer,
     reduce_norm: Reduction,
     reduce_mag: Reduction,
-    reduce_fields: [Reduction; 3],
+    reduce_likelihood: Reduction,
     guided: bool,
 }
 
@@ -379,11 +377,8 @@ impl Gpu {
             .collect();
         let reduce_norm = reduction(&norm, SLOT_NORM);
         let reduce_mag = reduction(&mag, SLOT_MAG);
-        let reduce_fields = [
-            reduction(&likelihood, SLOT_L),
-            reduction(&blur, SLOT_BLUR),
-            reduction(&scale, SLOT_SCALE),
-        ];
+        // Only L is min–max normalised; b and f are absolute (`fields`).
+        let reduce_likelihood = reduction(&likelihood, SLOT_L);
         let frame = Frame {
             width: width as u32,
             height: height as u32,
@@ -408,7 +403,7 @@ impl Gpu {
             groups,
             reduce_norm,
             reduce_mag,
-            reduce_fields,
+            reduce_likelihood,
             guided: false,
             uniform,
             staging,
@@ -548,9 +543,7 @@ impl Gpu {
         }
         pass(&mut enc, &p.fit_splat, &g[3], grid); // eqs. (1)–(3), (7)–(9)
         pass(&mut enc, &p.resolve, &g[4], grid); // eqs. (6), (9), (10)
-        for r in &frame.reduce_fields {
-            reduce(&mut enc, r);
-        }
+        reduce(&mut enc, &frame.reduce_likelihood);
         pass(&mut enc, &p.normalise, &g[5], grid);
         if ridges {
             pass(&mut enc, &p.ridges, &g[6], grid);

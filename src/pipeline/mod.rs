@@ -352,7 +352,7 @@ impl ImagePipeline {
         if self.strokes.as_ref().is_some_and(|(k, _)| *k == key) {
             return;
         }
-        let strokes = stages::strokes(&linked.paths, ridges, &f.fields, &self.options);
+        let strokes = stages::strokes(linked, ridges, &f.fields, &self.options);
         self.strokes = Some((key, strokes));
         self.runs.strokes += 1;
     }

@@ -1,7 +1,11 @@
 //! The per-pixel fields of the image paper: fitting errors at two kernel
 //! sizes, blurriness (eq. (6)), the composed likelihood (eqs. (7)–(9)) and
-//! feature scale (eq. (10)), each normalised to [0, 1] by its actual minimum
-//! and maximum (§8).
+//! feature scale (eq. (10)). L is normalised to [0, 1] by its actual minimum
+//! and maximum (§8); b and f are not: eqs. (6) and (10) already give values
+//! in [0, 1] (the paper says so in §7), and an absolute b or f means the
+//! same fitting errors in every photograph, where a min–max normalised one
+//! lets the most extreme pixel of each picture decide what f_l, f_h, b_l
+//! and b_h mean (docs/ARCHITECTURE.md, "Feature scale and blurriness").
 
 use super::fit::{fit_two, FitScratch, Kernels};
 use super::gradient::Gradient;
@@ -15,10 +19,15 @@ pub const BETA: f32 = 3.5;
 /// f'_i = arctan(E(p_i, h_b) − E(p_i, h_d)) and says f'_i lies in [−1, 1],
 /// which arctan alone does not give; we read it as
 /// f'_i = (2/π) · arctan(κ · (E_b − E_d)), which lands in (−1, 1) for any
-/// difference. Differences between neighbouring kernels are typically within
-/// ±0.1, and κ = 10 maps ±0.1 to f' = ±0.5, keeping the arctan's
-/// suppression of extremes while using the range.
-pub const FEATURE_SCALE_GAIN: f32 = 10.0;
+/// difference. κ sets how large a difference counts as a small feature:
+/// with κ = 5 and the default f_l = 0.4 (the paper's range is 0.4–0.5) a
+/// stroke is omitted when its large kernel's error exceeds the small one's
+/// by 0.065 on average, which the fine texture of a photograph does and a
+/// curved object outline (a disk of radius 20 px, a face's jaw) does not;
+/// f_h = 0.7 is reached where the large kernel fits 0.145 better. κ = 10
+/// with f_l = 0.45 omitted about a third of the object outlines of BSDS500
+/// photographs (BENCHMARKS.md).
+pub const FEATURE_SCALE_GAIN: f32 = 5.0;
 
 /// E(p_i, h) where no line can be fitted (ĝ_i = 0, or no neighbour with a
 /// like direction): the largest error. Such pixels then count as fully
@@ -51,9 +60,9 @@ pub struct Fields {
     pub height: usize,
     /// Global likelihood L of eq. (9), normalised to [0, 1].
     pub likelihood: Vec<f32>,
-    /// Blurriness b of eq. (6) (clamped), normalised to [0, 1].
+    /// Blurriness b of eq. (6), clamped to [0, 1], not normalised.
     pub blurriness: Vec<f32>,
-    /// Feature scale f of eq. (10), normalised to [0, 1].
+    /// Feature scale f of eq. (10), in (0, 1), not normalised.
     pub feature_scale: Vec<f32>,
     /// Fitting error E(p, h_d) of eq. (1); [`NO_LINE_ERROR`] where no line could be fitted.
     pub error_small: Vec<f32>,
@@ -173,19 +182,17 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
         error_small.extend_from_slice(&band.e_small);
         error_large.extend_from_slice(&band.e_large);
     }
-    let mut blur: Vec<f32> = error_small
+    let blur: Vec<f32> = error_small
         .par_iter()
         .zip(&error_large)
         .map(|(&ed, &eb)| blurriness(ed, eb))
         .collect();
-    let mut scale: Vec<f32> = error_small
+    let scale: Vec<f32> = error_small
         .par_iter()
         .zip(&error_large)
         .map(|(&ed, &eb)| feature_scale(ed, eb))
         .collect();
     normalise(&mut likelihood);
-    normalise(&mut blur);
-    normalise(&mut scale);
     Fields {
         width: w,
         height: h,

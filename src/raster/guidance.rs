@@ -25,14 +25,14 @@
 //! - Pixels with ĝ_i = 0 stay at 0 by eq. (13), and keep the direction (0, 0)
 //!   of [`Gradient`]'s contract: guidance strengthens and turns what the
 //!   image has, it draws no line where the image is perfectly flat.
-//! - The fields are normalised to [0, 1] by their minimum and maximum over
+//! - The likelihood is normalised to [0, 1] by its minimum and maximum over
 //!   the image (§8). A guide would move those extremes and so rescale every
-//!   line in the picture, thinning or dropping lines far from it; the paper
-//!   means guidance as a local change (§6, "local modification of lines").
-//!   So after a guided run the fields are renormalised by their extremes
-//!   over the pixels outside every guidance kernel (w_i = 0), and clamped
-//!   ([`renormalise`]): lines away from the guides keep their likelihood,
-//!   width and opacity.
+//!   line in the picture, dropping lines far from it; the paper means
+//!   guidance as a local change (§6, "local modification of lines"). So
+//!   after a guided run L is renormalised by its extremes over the pixels
+//!   outside every guidance kernel (w_i = 0), and clamped ([`renormalise`]):
+//!   lines away from the guides keep their likelihood. Blurriness and
+//!   feature scale are absolute (see [`super::fields`]) and need nothing.
 //! - The kernel radius is `radius` (default h_b); its fitting disk is the
 //!   same [`Disk`] the line fits of §4.1 use. Guidance pixels are the pixels
 //!   a curve passes through (sampled every ½ px); the distance for w_i is
@@ -247,10 +247,10 @@ pub fn apply(gradient: &mut Gradient, field: &GuidanceField) {
         });
 }
 
-/// Renormalises the likelihood, blurriness and feature scale of a guided
-/// run by their extremes over the pixels outside every guidance kernel, and
-/// clamps them to [0, 1] (see the module notes). Nothing changes when the
-/// kernels cover the whole image or a field is constant there.
+/// Renormalises the likelihood of a guided run by its extremes over the
+/// pixels outside every guidance kernel, and clamps it to [0, 1] (see the
+/// module notes). Nothing changes when the kernels cover the whole image or
+/// L is constant there.
 pub fn renormalise(fields: &mut Fields, guide: &GuidanceField) {
     let outside: Vec<usize> = (0..guide.weight.len())
         .filter(|&i| guide.weight[i] == 0.0)
@@ -258,25 +258,20 @@ pub fn renormalise(fields: &mut Fields, guide: &GuidanceField) {
     if outside.is_empty() || outside.len() == guide.weight.len() {
         return;
     }
-    for values in [
-        &mut fields.likelihood,
-        &mut fields.blurriness,
-        &mut fields.feature_scale,
-    ] {
-        let (lo, hi) = outside
-            .iter()
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &i| {
-                (lo.min(values[i]), hi.max(values[i]))
-            });
-        let span = hi - lo;
-        if span.is_nan() || span <= 0.0 {
-            continue;
-        }
-        let inv = 1.0 / span;
-        values
-            .par_iter_mut()
-            .for_each(|v| *v = ((*v - lo) * inv).clamp(0.0, 1.0));
+    let values = &mut fields.likelihood;
+    let (lo, hi) = outside
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &i| {
+            (lo.min(values[i]), hi.max(values[i]))
+        });
+    let span = hi - lo;
+    if span.is_nan() || span <= 0.0 {
+        return;
     }
+    let inv = 1.0 / span;
+    values
+        .par_iter_mut()
+        .for_each(|v| *v = ((*v - lo) * inv).clamp(0.0, 1.0));
 }
 
 /// Applies the guidance of `curves` to `gradient` with kernel `radius`.

@@ -70,7 +70,9 @@ pub struct ImageOptions {
     /// T_c: strokes shorter than this many pixels are removed (§8; 12).
     pub min_length: f32,
     /// (f_l, f_h): below f_l a stroke is omitted, at f_h it gets the
-    /// maximum width (§5.2; 0.45, 0.7).
+    /// maximum width (§5.2; 0.4, 0.7: the paper's f_l is "usually between
+    /// 0.4 to 0.5", and 0.4 keeps the curved outlines of photographs; see
+    /// `fields::FEATURE_SCALE_GAIN`).
     pub detail: (f32, f32),
     /// (b_l, b_h): below b_l a stroke is opaque, at b_h transparent (§5.3;
     /// 0.2, 0.6).
@@ -108,7 +110,7 @@ impl Default for ImageOptions {
             ridge_high: 0.1,
             ridge_low: 0.0,
             min_length: 12.0,
-            detail: (0.45, 0.7),
+            detail: (0.4, 0.7),
             focus: (0.2, 0.6),
             line_width: (0.6, 2.5),
             keep_details: false,

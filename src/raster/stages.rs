@@ -5,7 +5,6 @@
 //! depends on, so it re-runs a stage only when that changed.
 
 use super::colour::Planes;
-use super::extract::PixelPath;
 use super::fields::{self, FieldParams, Fields};
 use super::gradient::Gradient;
 use super::guidance::{self, GuidanceField};
@@ -79,15 +78,12 @@ pub fn strokes_key(opts: &ImageOptions) -> StrokeParams {
 
 /// The strokes stage: each path becomes a stroke with its width and
 /// opacity (§5), or is left out (too short, too fine, too blurred).
-pub fn strokes(
-    paths: &[PixelPath],
-    ridges: &Ridges,
-    fields: &Fields,
-    opts: &ImageOptions,
-) -> Vec<Stroke> {
+pub fn strokes(linked: &Linked, ridges: &Ridges, fields: &Fields, opts: &ImageOptions) -> Vec<Stroke> {
     let params = strokes_key(opts);
-    paths
+    linked
+        .paths
         .iter()
-        .filter_map(|p| strokes::build_stroke(p, ridges, fields, &params))
+        .zip(&linked.salience)
+        .filter_map(|(p, &s)| strokes::build_stroke(p, s, ridges, fields, &params))
         .collect()
 }

@@ -4,7 +4,6 @@
 
 use super::extract::PixelPath;
 use super::fields::Fields;
-use super::link::salience::salience;
 use super::ridge::Ridges;
 use crate::curve::{catmull_rom, sampling::sample_points};
 use crate::{LineKind, Stroke, StrokeAttributes};
@@ -17,7 +16,7 @@ pub struct StrokeParams {
     /// T_c: strokes shorter than this many pixels are removed (default 12).
     pub min_length: f32,
     /// f_l: strokes with a lower feature scale are omitted, or drawn at the
-    /// minimum width with `keep_details` (default 0.45).
+    /// minimum width with `keep_details` (default 0.4).
     pub detail_low: f32,
     /// f_h: strokes with a higher feature scale get the maximum width (0.7).
     pub detail_high: f32,
@@ -56,10 +55,11 @@ pub fn stroke_opacity(b: f32, p: &StrokeParams) -> f32 {
     1.0 - ramp(b, p.focus_low, p.focus_high)
 }
 
-/// Turns a pixel path into a stroke, or `None` if it is shorter than T_c,
-/// below f_l (unless kept) or fully transparent.
+/// Turns a pixel path with its linking `salience` into a stroke, or `None`
+/// if it is shorter than T_c, below f_l (unless kept) or fully transparent.
 pub fn build_stroke(
     path: &PixelPath,
+    salience: f32,
     ridges: &Ridges,
     fields: &Fields,
     p: &StrokeParams,
@@ -125,7 +125,7 @@ pub fn build_stroke(
             feature_scale: Some(f),
             blurriness: Some(b),
             curvature: None,
-            salience: Some(salience(&path.pixels, &fields.likelihood)),
+            salience: Some(salience),
         },
     })
 }
@@ -138,9 +138,9 @@ mod tests {
     fn width_follows_feature_scale_between_thresholds() {
         let p = StrokeParams::default();
         assert_eq!(stroke_width(0.3, &p), None);
-        assert_eq!(stroke_width(0.45, &p), Some(p.min_width));
+        assert_eq!(stroke_width(p.detail_low, &p), Some(p.min_width));
         assert_eq!(stroke_width(0.9, &p), Some(p.max_width));
-        let mid = stroke_width(0.575, &p).unwrap();
+        let mid = stroke_width(0.5 * (p.detail_low + p.detail_high), &p).unwrap();
         assert!((mid - 0.5 * (p.min_width + p.max_width)).abs() < 1e-5);
         let keep = StrokeParams {
             keep_details: true,

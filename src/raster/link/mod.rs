@@ -80,10 +80,14 @@ pub struct Linked {
     pub clusters: Vec<Cluster>,
     /// Ordered pixel paths, one per future stroke.
     pub paths: Vec<PixelPath>,
+    /// The [`salience::salience`] of each path, in the order of `paths`.
+    pub salience: Vec<f32>,
 }
 
 /// Links the ridge pixels of `likelihood` into pixel paths.
 pub fn link(ridges: &Ridges, likelihood: &[f32], params: &LinkParams) -> Linked {
+    let surround = salience::surround(ridges, likelihood, params.bridge);
+    let salience_of = |p: &PixelPath| salience::salience(&p.pixels, likelihood, &surround);
     match params.linking {
         Linking::Contour => {
             let trace = TraceParams {
@@ -91,23 +95,33 @@ pub fn link(ridges: &Ridges, likelihood: &[f32], params: &LinkParams) -> Linked 
                 continuation: CONTINUATION,
                 bridge: params.bridge,
             };
-            let paths = trace_chains(ridges, likelihood, &trace)
+            let (paths, salience) = trace_chains(ridges, likelihood, &trace)
                 .into_iter()
-                .filter(|c| salience::salience(&c.pixels, likelihood) >= params.high)
                 .map(|c| PixelPath {
                     pixels: c.pixels,
                     closed: c.closed,
                 })
-                .collect();
+                .map(|p| {
+                    let s = salience_of(&p);
+                    (p, s)
+                })
+                .filter(|(_, s)| *s >= params.high)
+                .unzip();
             Linked {
                 clusters: Vec::new(),
                 paths,
+                salience,
             }
         }
         Linking::Paper => {
             let clusters = cluster_ridges(ridges, likelihood, &params.cluster_params());
             let paths = paper_paths(&clusters, ridges);
-            Linked { clusters, paths }
+            let salience = paths.iter().map(salience_of).collect();
+            Linked {
+                clusters,
+                paths,
+                salience,
+            }
         }
     }
 }
