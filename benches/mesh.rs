@@ -48,6 +48,7 @@ fn subdivide(m: &TriMesh) -> TriMesh {
     TriMesh {
         positions,
         triangles,
+        parts: Vec::new(),
     }
 }
 

@@ -27,6 +27,7 @@ pub mod error;
 pub mod gpu;
 pub mod guide;
 pub mod mesh;
+pub mod parts;
 pub mod pipeline;
 pub mod raster;
 pub mod render;
@@ -35,3 +36,4 @@ pub mod vocabulary;
 
 pub use drawing::{Drawing, LineKind, Provenance, SourceImage, Stroke, StrokeAttributes};
 pub use error::{Error, Result};
+pub use parts::PartLayers;

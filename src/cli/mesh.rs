@@ -1,7 +1,8 @@
 //! `fewlines mesh IN.obj -o OUT.svg`: a suggestive line drawing of a
 //! triangle mesh (mesh paper, "A Few Good Lines").
 
-use fewlines::mesh::{draw_mesh, Estimator, GraphKind, MeshOptions, MESH_KINDS};
+use fewlines::mesh::{draw_mesh, Estimator, GraphKind, MeshOptions, ModelScale, Units, MESH_KINDS};
+use fewlines::render::PhysicalSize;
 use fewlines::LineKind;
 use std::path::PathBuf;
 
@@ -11,7 +12,8 @@ use std::path::PathBuf;
 /// where the defaults are written.
 #[derive(clap::Args, Debug, Clone)]
 pub struct MeshArgs {
-    /// The OBJ file to draw (triangles or polygons; v/vt/vn indices).
+    /// The mesh to draw: OBJ, STL (binary or ASCII), PLY or glTF/GLB,
+    /// recognised by content.
     pub input: PathBuf,
     /// Output file: .svg (layered) or .png.
     #[arg(short, long)]
@@ -77,6 +79,20 @@ pub struct MeshArgs {
     /// Print n_c and l_c per feature type (Fig. 11) to stderr.
     #[arg(long)]
     pub stats: bool,
+    /// Draw each part (OBJ object or group, glTF node, STL solid) as its own
+    /// sub-layer of lines, hidden and centerlines; parts still hide each other.
+    #[arg(long)]
+    pub parts: bool,
+    /// What one model unit is: mm, cm, m or in (default: m for glTF, mm
+    /// for the rest). Used by --model-scale.
+    #[arg(long, value_name = "UNIT", value_parser = parse_units)]
+    pub units: Option<Units>,
+    /// Draw to scale A:B (e.g. 1:2 prints the model at half size): the
+    /// page follows from the model's size; with --page the drawing is
+    /// centred on it. Exact with --ortho; with perspective it holds at the
+    /// depth of the centre.
+    #[arg(long, value_name = "A:B", value_parser = parse_model_scale, conflicts_with = "width")]
+    pub model_scale: Option<ModelScale>,
     /// Style, physical size and resolution of the output.
     #[command(flatten)]
     pub out: super::output::OutputArgs,
@@ -130,6 +146,14 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
             .ok_or_else(|| format!("`{x}`: a side must be 1..=16384"))
     };
     Ok((num(a)?, num(b)?))
+}
+
+fn parse_units(s: &str) -> Result<Units, String> {
+    Units::parse(s).map_err(|e| e.to_string())
+}
+
+fn parse_model_scale(s: &str) -> Result<ModelScale, String> {
+    ModelScale::parse(s).map_err(|e| e.to_string())
 }
 
 fn parse_features(s: &str) -> Result<FeatureList, String> {
@@ -201,6 +225,9 @@ impl MeshArgs {
             supersample
         );
         o.hidden |= self.hidden;
+        o.parts |= self.parts;
+        o.units = self.units.or(o.units);
+        o.model_scale = self.model_scale.or(o.model_scale);
         o
     }
 }
@@ -209,8 +236,14 @@ impl MeshArgs {
 /// stderr, and writes the drawing atomically.
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     let settings = args.out.settings();
-    let out = super::output::OutputArgs::resolve(&settings)?;
+    let mut out = super::output::OutputArgs::resolve(&settings)?;
     let mut result = draw_mesh(&args.input, &args.options())?;
+    if let Some(s) = result.mm_per_px {
+        out.size = match out.size {
+            PhysicalSize::Page(w, h) => PhysicalSize::PageAtScale(w, h, s),
+            _ => PhysicalSize::Scale(s),
+        };
+    }
     result.drawing.provenance.output = Some(settings);
     for w in &result.warnings {
         eprintln!("warning: {}: {w}", args.input.display());
@@ -237,7 +270,12 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
             );
         }
     }
-    let report = fewlines::render::write_drawing_with(&result.drawing, &args.output, &out)?;
+    let report = fewlines::render::write_drawing_parts(
+        &result.drawing,
+        result.parts.as_ref(),
+        &args.output,
+        &out,
+    )?;
     let mm_per_px = out.placement(&result.drawing)?.mm_per_px;
     args.out.report(&args.output, &report, mm_per_px);
     Ok(())

@@ -206,6 +206,16 @@ impl Camera {
         [dot(q, self.right), dot(q, self.up), dot(q, self.forward)]
     }
 
+    /// Screen pixels per model unit for lengths at `p` parallel to the
+    /// screen: k (orthographic), or k/z at `p`'s depth z (perspective).
+    pub fn px_per_unit_at(&self, p: [f64; 3]) -> f64 {
+        if self.ortho {
+            self.k
+        } else {
+            self.k / dot(sub(p, self.eye), self.forward).max(1e-12)
+        }
+    }
+
     /// Screen point (x, y) and depth z of `p`, or `None` when `p` is not in
     /// front of the eye (z ≤ 0; the framed camera never has such points).
     pub fn project(&self, p: [f64; 3]) -> Option<[f64; 3]> {

@@ -154,6 +154,7 @@ mod tests {
         TriMesh {
             positions,
             triangles,
+            parts: Vec::new(),
         }
     }
 

@@ -278,6 +278,7 @@ mod tests {
                 })
                 .collect(),
             triangles: tris.to_vec(),
+            parts: Vec::new(),
         }
     }
 

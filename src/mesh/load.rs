@@ -7,31 +7,16 @@
 //! everything is validated afterwards and, on an error, the text is scanned
 //! once more to name the offending line.
 
+use super::soup::Soup;
 use crate::{Error, Result};
 use std::collections::HashMap;
 use std::path::Path;
 
+pub use super::soup::weld;
+pub use super::trimesh::{LoadReport, Part, TriMesh};
+
 /// Files larger than this are refused (a 1M-triangle OBJ is about 40 MB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
-
-/// A triangle mesh: positions welded by exact equality, triangles indexing
-/// them, degenerate triangles already dropped.
-#[derive(Clone, Debug, Default)]
-pub struct TriMesh {
-    /// Vertex positions.
-    pub positions: Vec<[f32; 3]>,
-    /// Counter-clockwise triangles (OBJ order) as vertex indices.
-    pub triangles: Vec<[u32; 3]>,
-}
-
-/// What loading repaired rather than refused.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct LoadReport {
-    /// Vertices merged into an earlier one at exactly the same position.
-    pub welded: usize,
-    /// Triangles dropped because two corners coincide or the area is zero.
-    pub degenerate: usize,
-}
 
 /// Reads and validates the OBJ file at `path`.
 pub fn load_obj_file(path: &Path) -> Result<(TriMesh, LoadReport)> {
@@ -51,6 +36,16 @@ pub fn load_obj_file(path: &Path) -> Result<(TriMesh, LoadReport)> {
 
 /// Parses and validates OBJ text; `path` only names the input in errors.
 pub fn load_obj_bytes(bytes: &[u8], path: &Path) -> Result<(TriMesh, LoadReport)> {
+    load_obj_parts(bytes, path, false)
+}
+
+/// [`load_obj_bytes`], keeping each object or group (`o`, `g`) as a part
+/// when `split_parts` is set. Objects of the same name are one part.
+pub fn load_obj_parts(
+    bytes: &[u8],
+    path: &Path,
+    split_parts: bool,
+) -> Result<(TriMesh, LoadReport)> {
     let bad = |cause: String| Error::bad_input(path, cause);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(bad("empty OBJ file".into()));
@@ -75,99 +70,55 @@ pub fn load_obj_bytes(bytes: &[u8], path: &Path) -> Result<(TriMesh, LoadReport)
         tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
             .map_err(|e| bad(locate(text).unwrap_or_else(|| format!("malformed OBJ ({e})"))))?;
 
-    let (positions, corners) = merge_models(&models);
-    if let Some(i) = positions
+    let soup = merge_models(&models);
+    if soup
+        .positions
         .iter()
-        .position(|p| !p.iter().all(|c| c.is_finite()))
+        .any(|p| !p.iter().all(|c| c.is_finite()))
     {
-        let why = locate(text)
-            .unwrap_or_else(|| format!("vertex {} has a NaN or infinite coordinate", i + 1));
-        return Err(bad(why));
+        if let Some(why) = locate(text) {
+            return Err(bad(why));
+        }
     }
-    if corners.is_empty() {
+    if soup.triangles.is_empty() {
         return Err(bad("no faces (an OBJ mesh needs `f` lines)".into()));
     }
-    let (positions, remap, welded) = weld(&positions);
-    let mut triangles = Vec::with_capacity(corners.len() / 3);
-    let mut degenerate = 0;
-    for t in corners.chunks_exact(3) {
-        let tri = [
-            remap[t[0] as usize],
-            remap[t[1] as usize],
-            remap[t[2] as usize],
-        ];
-        if is_degenerate(&positions, tri) {
-            degenerate += 1;
-        } else {
-            triangles.push(tri);
-        }
-    }
-    if triangles.is_empty() {
-        return Err(bad(format!(
-            "all {degenerate} faces are degenerate (zero area)"
-        )));
-    }
-    Ok((
-        TriMesh {
-            positions,
-            triangles,
-        },
-        LoadReport { welded, degenerate },
-    ))
+    soup.finish(split_parts, path)
 }
 
-/// Concatenates tobj's models (one per `o`/`g`) into one position list and
-/// one corner list.
-fn merge_models(models: &[tobj::Model]) -> (Vec<[f32; 3]>, Vec<u32>) {
+/// Concatenates tobj's models (one per `o`/`g`) into one soup, a part per
+/// distinct name (tobj calls a model before any `o`/`g` `unnamed_object`).
+fn merge_models(models: &[tobj::Model]) -> Soup {
     let nv: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
     let ni: usize = models.iter().map(|m| m.mesh.indices.len()).sum();
-    let mut positions = Vec::with_capacity(nv);
-    let mut corners = Vec::with_capacity(ni);
+    let mut soup = Soup {
+        positions: Vec::with_capacity(nv),
+        triangles: Vec::with_capacity(ni / 3),
+        triangle_parts: Vec::with_capacity(ni / 3),
+        part_names: Vec::new(),
+    };
+    let mut by_name: HashMap<&str, u32> = HashMap::new();
     for m in models {
-        let base = positions.len() as u32;
-        positions.extend(m.mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
-        corners.extend(m.mesh.indices.iter().map(|&i| base + i));
-    }
-    (positions, corners)
-}
-
-/// Welds vertices at exactly the same position (−0 equals +0). Returns the
-/// kept positions in order of first appearance, the old→new index map and
-/// the number merged.
-pub fn weld(positions: &[[f32; 3]]) -> (Vec<[f32; 3]>, Vec<u32>, usize) {
-    let key = |p: &[f32; 3]| p.map(|c| if c == 0.0 { 0 } else { c.to_bits() });
-    let mut first: HashMap<[u32; 3], u32, FxBuild> =
-        HashMap::with_capacity_and_hasher(positions.len(), FxBuild);
-    let mut kept = Vec::with_capacity(positions.len());
-    let mut remap = Vec::with_capacity(positions.len());
-    for p in positions {
-        let next = kept.len() as u32;
-        let id = *first.entry(key(p)).or_insert(next);
-        if id == next {
-            kept.push(*p);
+        let name = match m.name.as_str() {
+            "unnamed_object" => "",
+            n => n,
+        };
+        let part = match by_name.get(name) {
+            Some(&p) => p,
+            None => {
+                let p = soup.begin_part(name);
+                by_name.insert(name, p);
+                p
+            }
+        };
+        let base = soup.positions.len() as u32;
+        soup.positions
+            .extend(m.mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
+        for t in m.mesh.indices.chunks_exact(3) {
+            soup.push([base + t[0], base + t[1], base + t[2]], part);
         }
-        remap.push(id);
     }
-    let welded = positions.len() - kept.len();
-    (kept, remap, welded)
-}
-
-/// A triangle is degenerate when two corners are the same vertex or its
-/// area is exactly zero (computed in f64).
-fn is_degenerate(pos: &[[f32; 3]], t: [u32; 3]) -> bool {
-    if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
-        return true;
-    }
-    let p = |i: u32| pos[i as usize].map(f64::from);
-    let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
-    let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-    let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-    let n = [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ];
-    n == [0.0; 3]
+    soup
 }
 
 /// The 1-based line holding the first NUL or invalid UTF-8 byte.
@@ -238,41 +189,6 @@ pub fn locate(text: &str) -> Option<String> {
         }
     }
     None
-}
-
-/// A multiplicative hash for the weld table (FxHash's constant); std's
-/// SipHash is several times slower here and nothing adversarial is hashed.
-#[derive(Clone, Copy, Default)]
-struct FxBuild;
-
-impl std::hash::BuildHasher for FxBuild {
-    type Hasher = FxHasher;
-    fn build_hasher(&self) -> FxHasher {
-        FxHasher(0)
-    }
-}
-
-/// The hasher state of [`FxBuild`].
-struct FxHasher(u64);
-
-impl std::hash::Hasher for FxHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.write_u64(u64::from(*b));
-        }
-    }
-    fn write_u32(&mut self, n: u32) {
-        self.write_u64(u64::from(n));
-    }
-    fn write_u64(&mut self, n: u64) {
-        self.0 = (self.0.rotate_left(5) ^ n).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-    fn write_usize(&mut self, n: usize) {
-        self.write_u64(n as u64);
-    }
 }
 
 #[cfg(test)]

@@ -24,9 +24,13 @@ pub mod chain;
 pub mod curvature;
 pub mod features;
 pub mod halfedge;
+pub mod input;
 pub mod load;
 pub mod rng;
+pub mod soup;
 pub mod source;
+pub mod trimesh;
+pub mod units;
 pub mod visibility;
 pub mod weight;
 pub mod zbuffer;
@@ -34,10 +38,14 @@ pub mod zbuffer;
 pub use camera::{Camera, View};
 pub use chain::{Chain, GraphKind};
 pub use curvature::Estimator;
-pub use load::{LoadReport, TriMesh};
+pub use input::sniff::Format;
+pub use trimesh::{LoadReport, Part, TriMesh};
+pub use units::{ModelScale, Units};
 
 use crate::curve::bspline::{uniform_bspline, uniform_bspline_closed, uniform_bspline_values};
-use crate::{Drawing, Error, LineKind, Provenance, Result, SourceImage, Stroke, StrokeAttributes};
+use crate::{
+    Drawing, Error, LineKind, PartLayers, Provenance, Result, SourceImage, Stroke, StrokeAttributes,
+};
 use halfedge::HalfEdgeMesh;
 use rayon::prelude::*;
 use std::path::Path;
@@ -91,6 +99,17 @@ pub struct MeshOptions {
     pub weight_scale: f64,
     /// Z-buffer samples per pixel along each axis, 2..=4 (default 2).
     pub supersample: u32,
+    /// Keep the parts of an assembly apart: weld within a part only, and
+    /// draw each part as its own sub-layer (default off).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub parts: bool,
+    /// What a model unit is (default: metres for glTF, else millimetres).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub units: Option<Units>,
+    /// Draw to scale A:B: the page size follows from the model's size
+    /// (default none: the page is the canvas at 96 px an inch).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_scale: Option<ModelScale>,
 }
 
 impl Default for MeshOptions {
@@ -110,6 +129,9 @@ impl Default for MeshOptions {
             min_weight: 0.25,
             weight_scale: 3.0,
             supersample: 2,
+            parts: false,
+            units: None,
+            model_scale: None,
         }
     }
 }
@@ -153,6 +175,9 @@ impl MeshOptions {
         if !(2..=4).contains(&self.supersample) {
             return bad(format!("supersample {}: must be 2..=4", self.supersample));
         }
+        if let Some(s) = self.model_scale {
+            s.validate()?;
+        }
         Ok(())
     }
 }
@@ -184,6 +209,11 @@ pub struct MeshResult {
     pub warnings: Vec<String>,
     /// What loading merged and dropped.
     pub load: LoadReport,
+    /// The part of each stroke, with `--parts` (`None` otherwise).
+    pub parts: Option<PartLayers>,
+    /// Millimetres on paper per canvas pixel under `--model-scale`, at the
+    /// depth of the centre c (exact throughout with `--ortho`).
+    pub mm_per_px: Option<f64>,
 }
 
 /// The object-space stages (§3.1–3.2): adjacency, camera, curvature, edge
@@ -255,17 +285,18 @@ pub fn analyse_with_camera(
     }
 }
 
-/// Reads the OBJ at `path` and draws it.
+/// Reads the mesh at `path` (OBJ, STL, PLY, glTF, by content) and draws it.
 pub fn draw_mesh(path: &Path, opts: &MeshOptions) -> Result<MeshResult> {
     opts.validate()?;
-    let (mesh, report) = load::load_obj_file(path)?;
+    let (mesh, report) = input::load_file(path, opts.parts)?;
     draw_trimesh(&mesh, report, &path.display().to_string(), opts)
 }
 
-/// Draws OBJ text held in memory; `name` names it in errors and provenance.
+/// Draws a mesh file held in memory (any format, by content); `name` names
+/// it in errors and provenance. A glTF's external buffers are refused.
 pub fn draw_mesh_bytes(bytes: &[u8], name: &str, opts: &MeshOptions) -> Result<MeshResult> {
     opts.validate()?;
-    let (mesh, report) = load::load_obj_bytes(bytes, Path::new(name))?;
+    let (mesh, report) = input::load_bytes(bytes, Path::new(name), opts.parts, None)?;
     draw_trimesh(&mesh, report, name, opts)
 }
 
@@ -291,7 +322,7 @@ pub fn render(
 ) -> MeshResult {
     let cam = &a.camera;
     let (w, h) = (cam.width, cam.height);
-    let mut warnings = Vec::new();
+    let mut warnings = report.notes.clone();
     if report.degenerate > 0 {
         warnings.push(format!(
             "dropped {} degenerate triangles",
@@ -343,13 +374,28 @@ pub fn render(
         zbuffer: &zb,
         offset: opts.offset * a.bounds.1,
     };
-    let runs: Vec<(LineKind, Vec<Run>)> = if in_view {
+    let vertex_parts = if opts.parts {
+        mesh.vertex_parts()
+    } else {
+        None
+    };
+    let part_of = |c: &Chain| {
+        vertex_parts
+            .as_ref()
+            .map_or(0, |of| of[c.vertices[0] as usize])
+    };
+    let runs: Vec<(LineKind, Vec<(u32, Run)>)> = if in_view {
         a.chains
             .iter()
             .map(|(kind, chains)| {
                 let r = chains
                     .par_iter()
-                    .flat_map_iter(|c| visibility::split_runs(c, &scene, opts.hidden))
+                    .flat_map_iter(|c| {
+                        let p = part_of(c);
+                        visibility::split_runs(c, &scene, opts.hidden)
+                            .into_iter()
+                            .map(move |r| (p, r))
+                    })
                     .collect();
                 (*kind, r)
             })
@@ -360,16 +406,18 @@ pub fn render(
     };
     let all_w: Vec<f32> = runs
         .iter()
-        .flat_map(|(_, r)| r.iter().flat_map(|r| r.weights.iter().copied()))
+        .flat_map(|(_, r)| r.iter().flat_map(|(_, r)| r.weights.iter().copied()))
         .collect();
     let w_ref = weight::reference(&all_w);
     let mut strokes = Vec::new();
+    let mut stroke_parts = Vec::new();
     let mut stats = Vec::new();
     for ((kind, chains), (_, runs)) in a.chains.iter().zip(&runs) {
-        let made: Vec<Stroke> = runs
+        let (made, parts): (Vec<Stroke>, Vec<u32>) = runs
             .par_iter()
-            .filter_map(|r| make_stroke(*kind, r, w_ref, opts))
-            .collect();
+            .filter_map(|(p, r)| make_stroke(*kind, r, w_ref, opts).map(|s| (s, *p)))
+            .unzip();
+        stroke_parts.extend(parts);
         let (n_c, l_c) = chain::chain_stats(chains);
         stats.push(TypeStats {
             kind: *kind,
@@ -380,14 +428,33 @@ pub fn render(
         });
         strokes.extend(made);
     }
+    let units = opts
+        .units
+        .or(report.format.map(Format::default_units))
+        .unwrap_or(Units::Mm);
+    let mut parameters = parameters(opts, &a, w_ref);
+    if opts.model_scale.is_some() {
+        parameters["model-units"] = serde_json::to_value(units).unwrap_or_default();
+    }
     let provenance = Provenance {
         generator: format!("fewlines {}", env!("CARGO_PKG_VERSION")),
         input_kind: "mesh".into(),
         source: name.into(),
-        parameters: parameters(opts, &a, w_ref),
+        parameters,
         output: None,
         seed: opts.seed,
     };
+    let parts = opts.parts.then(|| PartLayers {
+        names: if mesh.parts.is_empty() {
+            vec![String::new()]
+        } else {
+            mesh.parts.iter().map(|p| p.name.clone()).collect()
+        },
+        of_stroke: stroke_parts,
+    });
+    let mm_per_px = opts
+        .model_scale
+        .map(|s| units.mm() * s.ratio() / cam.px_per_unit_at(a.bounds.0));
     MeshResult {
         drawing: Drawing {
             width: w,
@@ -403,6 +470,8 @@ pub fn render(
         stats,
         warnings,
         load: report,
+        parts,
+        mm_per_px,
     }
 }
 

@@ -16,7 +16,7 @@ pub use plot::PlotStats;
 pub use settings::OutputSettings;
 
 use crate::style::Style;
-use crate::{Drawing, Error, Result};
+use crate::{Drawing, Error, PartLayers, Result};
 use std::io::Write;
 use std::path::Path;
 
@@ -134,7 +134,18 @@ pub fn write_drawing_with(
     path: &Path,
     options: &OutputOptions,
 ) -> Result<WriteReport> {
-    let (bytes, report) = encode(drawing, Format::from_path(path)?, options)?;
+    write_drawing_parts(drawing, None, path, options)
+}
+
+/// [`write_drawing_with`], with each part of `parts` as a sub-layer (SVG)
+/// or nested optional content group (PDF).
+pub fn write_drawing_parts(
+    drawing: &Drawing,
+    parts: Option<&PartLayers>,
+    path: &Path,
+    options: &OutputOptions,
+) -> Result<WriteReport> {
+    let (bytes, report) = encode_parts(drawing, parts, Format::from_path(path)?, options)?;
     write_atomic(path, &bytes)?;
     Ok(report)
 }
@@ -142,6 +153,16 @@ pub fn write_drawing_with(
 /// The bytes of `drawing` in `format`, and the report.
 pub fn encode(
     drawing: &Drawing,
+    format: Format,
+    options: &OutputOptions,
+) -> Result<(Vec<u8>, WriteReport)> {
+    encode_parts(drawing, None, format, options)
+}
+
+/// [`encode`] with the strokes grouped by `parts` (the PNG ignores them).
+pub fn encode_parts(
+    drawing: &Drawing,
+    parts: Option<&PartLayers>,
     format: Format,
     options: &OutputOptions,
 ) -> Result<(Vec<u8>, WriteReport)> {
@@ -154,10 +175,16 @@ pub fn encode(
         plot: plan.as_ref().map(plot::Plan::stats),
     };
     let bytes = match format {
-        Format::Svg => {
-            svg::write(drawing, &options.style, &marks, plan.as_ref(), &placement).into_bytes()
-        }
-        Format::Pdf => pdf::write(drawing, &marks, plan.as_ref(), &placement, options)?,
+        Format::Svg => svg::write(
+            drawing,
+            parts,
+            &options.style,
+            &marks,
+            plan.as_ref(),
+            &placement,
+        )
+        .into_bytes(),
+        Format::Pdf => pdf::write(drawing, parts, &marks, plan.as_ref(), &placement, options)?,
         Format::Png => {
             let scale = options.raster_scale(&placement);
             png::render_marks(drawing, &options.style, &marks, plan.as_ref(), scale)?

@@ -18,6 +18,12 @@ pub enum PhysicalSize {
     /// A page of this width × height in mm; the drawing is fitted inside the
     /// margin and centred.
     Page(f64, f64),
+    /// This many mm per canvas pixel (a drawing to scale); the page is the
+    /// drawing.
+    Scale(f64),
+    /// A page of this width × height in mm with the drawing at this many mm
+    /// per canvas pixel, centred; it must fit inside the margin.
+    PageAtScale(f64, f64, f64),
 }
 
 impl PhysicalSize {
@@ -127,14 +133,32 @@ impl Placement {
                     )));
                 }
                 let s = (aw / w).min(ah / h);
+                centred(pw, ph, w, h, s)
+            }
+            PhysicalSize::Scale(s) => {
+                check_scale(s)?;
                 Placement {
-                    page_width: pw,
-                    page_height: ph,
-                    left: (pw - w * s) / 2.0,
-                    top: (ph - h * s) / 2.0,
+                    page_width: w * s,
+                    page_height: h * s,
+                    left: 0.0,
+                    top: 0.0,
                     mm_per_px: s,
                     physical: true,
                 }
+            }
+            PhysicalSize::PageAtScale(pw, ph, s) => {
+                check_scale(s)?;
+                let (dw, dh) = (w * s, h * s);
+                if !(margin >= 0.0
+                    && dw <= pw - 2.0 * margin + 1e-9
+                    && dh <= ph - 2.0 * margin + 1e-9)
+                {
+                    return Err(Error::BadParameter(format!(
+                        "at this --model-scale the drawing is {dw:.1}×{dh:.1} mm, larger than the \
+                         {pw}×{ph} mm page inside its {margin} mm margin (a smaller --size or scale fits)"
+                    )));
+                }
+                centred(pw, ph, w, h, s)
             }
         })
     }
@@ -142,6 +166,29 @@ impl Placement {
     /// Canvas pixels per mm.
     pub fn px_per_mm(&self) -> f64 {
         1.0 / self.mm_per_px
+    }
+}
+
+/// A `w`×`h` px canvas at `s` mm a pixel, centred on a `pw`×`ph` mm page.
+fn centred(pw: f64, ph: f64, w: f64, h: f64, s: f64) -> Placement {
+    Placement {
+        page_width: pw,
+        page_height: ph,
+        left: (pw - w * s) / 2.0,
+        top: (ph - h * s) / 2.0,
+        mm_per_px: s,
+        physical: true,
+    }
+}
+
+/// A scale must be positive and finite.
+fn check_scale(s: f64) -> Result<()> {
+    if s.is_finite() && s > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::BadParameter(format!(
+            "a drawing scale of {s} mm per pixel is out of range"
+        )))
     }
 }
 
@@ -164,6 +211,21 @@ mod tests {
         assert!((p.mm_per_px - 1.9).abs() < 1e-12);
         assert!((p.left - 10.0).abs() < 1e-12 && (p.top - 53.5).abs() < 1e-12);
         assert!(Placement::new(1, 1, PhysicalSize::Page(10.0, 10.0), 5.0).is_err());
+    }
+
+    #[test]
+    fn a_scale_sets_the_page_or_is_centred_on_one_it_fits() {
+        let p = Placement::new(200, 100, PhysicalSize::Scale(0.5), 10.0).unwrap();
+        assert_eq!(
+            (p.page_width, p.page_height, p.mm_per_px),
+            (100.0, 50.0, 0.5)
+        );
+        let p =
+            Placement::new(200, 100, PhysicalSize::PageAtScale(210.0, 297.0, 0.5), 10.0).unwrap();
+        assert_eq!((p.left, p.top, p.mm_per_px), (55.0, 123.5, 0.5));
+        let e = Placement::new(200, 100, PhysicalSize::PageAtScale(100.0, 100.0, 0.5), 10.0);
+        assert!(e.unwrap_err().to_string().contains("--model-scale"));
+        assert!(Placement::new(1, 1, PhysicalSize::Scale(f64::NAN), 0.0).is_err());
     }
 
     #[test]

@@ -13,7 +13,7 @@ use super::svg::mark_outline;
 use super::OutputOptions;
 use crate::style::Mark;
 use crate::vocabulary::Layer;
-use crate::{Drawing, Error, LineKind, Result, SourceImage};
+use crate::{Drawing, Error, LineKind, PartLayers, Result, SourceImage};
 use kurbo::{BezPath, PathEl};
 use pdf_writer::types::{LineCapStyle, LineJoinStyle};
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, TextStr};
@@ -151,9 +151,11 @@ fn source_rgb(drawing: &Drawing) -> Option<(u32, u32, Vec<u8>)> {
 }
 
 /// Writes the PDF bytes of `drawing`'s `marks` (or the pen `plan`) on
-/// `placement`'s page.
+/// `placement`'s page; with `parts`, each part of `lines`, `hidden` and
+/// `centerlines` is an optional content group nested in its layer's.
 pub fn write(
     drawing: &Drawing,
+    parts: Option<&PartLayers>,
     marks: &[Vec<Mark>],
     plan: Option<&Plan>,
     placement: &Placement,
@@ -182,6 +184,10 @@ pub fn write(
         (placement.top * PT_PER_MM) as f32,
     );
     let layer_list = layers(drawing);
+    let subs = sub_layers(drawing, parts, &layer_list, plan.is_some());
+    let sub_count: usize = subs.iter().map(Vec::len).sum();
+    let sub_ocg =
+        |i: usize, j: usize| layer_list.len() + subs[..i].iter().map(Vec::len).sum::<usize>() + j;
 
     // Shared graphics states: one per distinct fill opacity.
     let mut alphas: BTreeSet<u8> = marks
@@ -235,6 +241,40 @@ pub fn write(
             c.begin_marked_content_with_properties(Name(b"OC"))
                 .properties_named(Name(format!("oc{i}").as_bytes()));
         }));
+        if !subs[i].is_empty() {
+            let parts = parts.unwrap_or_else(|| unreachable!("sub-layers come from parts"));
+            let visible = *layer == Layer::Lines;
+            if *layer == Layer::Centerlines {
+                raw.extend(ops(|c| {
+                    c.set_line_cap(LineCapStyle::RoundCap);
+                    c.set_line_join(LineJoinStyle::RoundJoin);
+                    colours.stroke(c, options.style.colour);
+                }));
+            }
+            for (j, &(p, _)) in subs[i].iter().enumerate() {
+                raw.extend(ops(|c| {
+                    c.begin_marked_content_with_properties(Name(b"OC"))
+                        .properties_named(Name(format!("oc{}", sub_ocg(i, j)).as_bytes()));
+                }));
+                let only = Some((parts, p));
+                if *layer == Layer::Centerlines {
+                    for (k, o) in centre_ops.iter().enumerate() {
+                        if parts.of_stroke.get(k) == Some(&(p as u32)) {
+                            raw.extend_from_slice(o);
+                        }
+                    }
+                } else {
+                    fills(&mut raw, drawing, marks, &fill_ops, visible, only, colours);
+                }
+                raw.extend(ops(|c| {
+                    c.end_marked_content();
+                }));
+            }
+            raw.extend(ops(|c| {
+                c.end_marked_content();
+            }));
+            continue;
+        }
         match layer {
             Layer::Source if source.is_some() => {
                 let (w, h) = (drawing.width as f32, drawing.height as f32);
@@ -249,7 +289,7 @@ pub fn write(
                 let visible = *layer == Layer::Lines;
                 match plan {
                     Some(plan) if visible => raw.extend(ops(|c| pens(c, plan, colours))),
-                    _ => fills(&mut raw, drawing, marks, &fill_ops, visible, colours),
+                    _ => fills(&mut raw, drawing, marks, &fill_ops, visible, None, colours),
                 }
             }
             Layer::Centerlines => {
@@ -280,7 +320,7 @@ pub fn write(
         .collect();
     let first_ocg = first_content + streams.len() as i32;
     let ocg = |i: usize| Ref::new(first_ocg + i as i32);
-    let first_gs = first_ocg + layer_list.len() as i32;
+    let first_gs = first_ocg + (layer_list.len() + sub_count) as i32;
     let gs_ids: Vec<(u8, Ref)> = alphas
         .iter()
         .enumerate()
@@ -294,12 +334,22 @@ pub fn write(
         props
             .insert(Name(b"OCGs"))
             .array()
-            .items((0..layer_list.len()).map(ocg));
+            .items((0..layer_list.len() + sub_count).map(ocg));
         let mut d = props.insert(Name(b"D")).dict();
         d.pair(Name(b"Name"), TextStr("Layers"));
-        d.insert(Name(b"Order"))
-            .array()
-            .items((0..layer_list.len()).map(ocg));
+        {
+            // A layer's part groups follow it as a nested array.
+            let mut order = d.insert(Name(b"Order")).array();
+            for i in 0..layer_list.len() {
+                order.item(ocg(i));
+                if !subs[i].is_empty() {
+                    order
+                        .push()
+                        .array()
+                        .items((0..subs[i].len()).map(|j| ocg(sub_ocg(i, j))));
+                }
+            }
+        }
         d.insert(Name(b"OFF")).array().items(
             layer_list
                 .iter()
@@ -327,7 +377,7 @@ pub fn write(
         }
         {
             let mut p = res.insert(Name(b"Properties")).dict();
-            for i in 0..layer_list.len() {
+            for i in 0..layer_list.len() + sub_count {
                 p.pair(Name(format!("oc{i}").as_bytes()), ocg(i));
             }
         }
@@ -352,6 +402,13 @@ pub fn write(
         let mut o = pdf.indirect(ocg(i)).dict();
         o.pair(Name(b"Type"), Name(b"OCG"));
         o.pair(Name(b"Name"), TextStr(layer.label()));
+    }
+    for (i, list) in subs.iter().enumerate() {
+        for (j, (_, name)) in list.iter().enumerate() {
+            let mut o = pdf.indirect(ocg(sub_ocg(i, j))).dict();
+            o.pair(Name(b"Type"), Name(b"OCG"));
+            o.pair(Name(b"Name"), TextStr(name));
+        }
     }
     for (a, id) in &gs_ids {
         let alpha = f32::from(*a) / 255.0;
@@ -389,21 +446,56 @@ fn compress_chunks(raw: &[u8]) -> Vec<Vec<u8>> {
         .collect()
 }
 
+/// The part groups of each layer in `layer_list`: (part, name) for every
+/// part with strokes in that layer; none without parts, and none for
+/// `lines` in plotter mode (the pens are its groups there).
+fn sub_layers(
+    drawing: &Drawing,
+    parts: Option<&PartLayers>,
+    layer_list: &[Layer],
+    plotting: bool,
+) -> Vec<Vec<(usize, String)>> {
+    layer_list
+        .iter()
+        .map(|&layer| {
+            let Some(parts) = parts else {
+                return Vec::new();
+            };
+            let wanted = |k: usize| match layer {
+                Layer::Lines => !plotting && drawing.strokes[k].visible,
+                Layer::Hidden => !drawing.strokes[k].visible,
+                Layer::Centerlines => true,
+                _ => false,
+            };
+            let members: Vec<usize> = (0..drawing.strokes.len()).filter(|&k| wanted(k)).collect();
+            (0..parts.names.len())
+                .filter(|&p| !parts.members_of(p, &members).is_empty())
+                .map(|p| (p, parts.names[p].clone()))
+                .collect()
+        })
+        .collect()
+}
+
 /// The filled outlines of the visible (or hidden) marks, kind by kind as in
-/// the SVG: `fill_ops` holds each mark's path and fill, and the colour and
-/// opacity changes between them are written here.
+/// the SVG (of one part only, when `only` names one): `fill_ops` holds
+/// each mark's path and fill, and the colour and opacity changes between
+/// them are written here.
 fn fills(
     out: &mut Vec<u8>,
     drawing: &Drawing,
     marks: &[Vec<Mark>],
     fill_ops: &[Vec<Vec<u8>>],
     visible: bool,
+    only: Option<(&PartLayers, usize)>,
     colours: Colours,
 ) {
     let mut last: Option<([u8; 3], u8)> = None;
     for kind in LineKind::ALL {
         for (k, st) in drawing.strokes.iter().enumerate() {
             if st.kind != kind || st.visible != visible {
+                continue;
+            }
+            if only.is_some_and(|(parts, p)| parts.of_stroke.get(k) != Some(&(p as u32))) {
                 continue;
             }
             for (m, path) in marks[k].iter().zip(&fill_ops[k]) {

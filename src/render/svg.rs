@@ -7,7 +7,7 @@ use super::page::Placement;
 use super::plot::Plan;
 use crate::style::{hex, outline, resolve, Mark, Style};
 use crate::vocabulary::{self as names, Layer, NAMESPACES};
-use crate::{Drawing, LineKind, SourceImage, Stroke};
+use crate::{Drawing, LineKind, PartLayers, SourceImage, Stroke};
 use base64::Engine;
 use kurbo::{BezPath, PathEl};
 use rayon::prelude::*;
@@ -35,7 +35,7 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
     let plan = style
         .plotter()
         .then(|| super::plot::plan(drawing, &marks, super::plot::JOIN_TOLERANCE));
-    write(drawing, style, &marks, plan.as_ref(), &placement)
+    write(drawing, None, style, &marks, plan.as_ref(), &placement)
 }
 
 /// The mask strength below which the SVG leaves the paper grain out (it
@@ -43,9 +43,11 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
 const SVG_GRAIN_MIN: f64 = 0.1;
 
 /// Renders `drawing` with resolved `marks` (and a pen `plan` in plotter
-/// mode) on `placement`'s page.
+/// mode) on `placement`'s page; with `parts`, each part's strokes form a
+/// sub-layer of `lines`, `hidden` and `centerlines`.
 pub fn write(
     drawing: &Drawing,
+    parts: Option<&PartLayers>,
     style: &Style,
     marks: &[Vec<Mark>],
     plan: Option<&Plan>,
@@ -128,41 +130,38 @@ pub fn write(
             s.push_str("</g>\n");
             continue;
         }
-        for kind in LineKind::ALL {
-            let members: Vec<usize> = (0..drawing.strokes.len())
-                .filter(|&k| {
-                    drawing.strokes[k].kind == kind && drawing.strokes[k].visible == visible
-                })
-                .collect();
-            if members.is_empty() {
-                continue;
-            }
-            let _ = writeln!(
-                s,
-                "<g id=\"{label}-{name}\" inkscape:label=\"{name}\">",
-                name = kind.name()
-            );
-            for k in members {
-                let st = &drawing.strokes[k];
-                for (m, d) in marks[k].iter().zip(&outlines[k]) {
-                    let id = if m.pass == 0 {
-                        ids[k].clone()
-                    } else {
-                        format!("{}-p{}", ids[k], m.pass + 1)
-                    };
-                    let _ = write!(
-                        s,
-                        "<path id=\"{id}\" d=\"{d}\" fill=\"{}\" fill-opacity=\"{}\"",
-                        hex(m.colour),
-                        num(m.opacity)
-                    );
-                    if m.pass == 0 {
-                        attributes(&mut s, st);
+        let members: Vec<usize> = (0..drawing.strokes.len())
+            .filter(|&k| drawing.strokes[k].visible == visible)
+            .collect();
+        for (prefix, open, members) in part_groups(parts, label, &members) {
+            s.push_str(open.as_deref().unwrap_or(""));
+            for (name, members) in by_kind(drawing, &members) {
+                let _ = writeln!(s, "<g id=\"{prefix}-{name}\" inkscape:label=\"{name}\">");
+                for k in members {
+                    let st = &drawing.strokes[k];
+                    for (m, d) in marks[k].iter().zip(&outlines[k]) {
+                        let id = if m.pass == 0 {
+                            ids[k].clone()
+                        } else {
+                            format!("{}-p{}", ids[k], m.pass + 1)
+                        };
+                        let _ = write!(
+                            s,
+                            "<path id=\"{id}\" d=\"{d}\" fill=\"{}\" fill-opacity=\"{}\"",
+                            hex(m.colour),
+                            num(m.opacity)
+                        );
+                        if m.pass == 0 {
+                            attributes(&mut s, st);
+                        }
+                        s.push_str("/>\n");
                     }
-                    s.push_str("/>\n");
                 }
+                s.push_str("</g>\n");
             }
-            s.push_str("</g>\n");
+            if parts.is_some() {
+                s.push_str("</g>\n");
+            }
         }
         s.push_str("</g>\n");
     }
@@ -178,36 +177,79 @@ pub fn write(
         .par_iter()
         .map(|st| path_data(&st.curve))
         .collect();
-    for kind in LineKind::ALL {
-        let members: Vec<usize> = (0..drawing.strokes.len())
-            .filter(|&k| drawing.strokes[k].kind == kind)
-            .collect();
-        if members.is_empty() {
-            continue;
+    let all: Vec<usize> = (0..drawing.strokes.len()).collect();
+    let label = Layer::Centerlines.label();
+    for (prefix, open, members) in part_groups(parts, label, &all) {
+        s.push_str(open.as_deref().unwrap_or(""));
+        for (name, members) in by_kind(drawing, &members) {
+            let _ = writeln!(s, "<g id=\"{prefix}-{name}\" inkscape:label=\"{name}\">");
+            for k in members {
+                let st = &drawing.strokes[k];
+                let _ = writeln!(
+                    s,
+                    "<path id=\"{}-c\" d=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" \
+                     stroke-opacity=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
+                    ids[k],
+                    centre_data[k],
+                    num(st.width),
+                    num(st.opacity)
+                );
+            }
+            s.push_str("</g>\n");
         }
-        let _ = writeln!(
-            s,
-            "<g id=\"centerlines-{name}\" inkscape:label=\"{name}\">",
-            name = kind.name()
-        );
-        for k in members {
-            let st = &drawing.strokes[k];
-            let _ = writeln!(
-                s,
-                "<path id=\"{}-c\" d=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" \
-                 stroke-opacity=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
-                ids[k],
-                centre_data[k],
-                num(st.width),
-                num(st.opacity)
-            );
+        if parts.is_some() {
+            s.push_str("</g>\n");
         }
-        s.push_str("</g>\n");
     }
     s.push_str("</g>\n");
     guidance_layer(&mut s, &drawing.guides);
     s.push_str("</svg>\n");
     s
+}
+
+/// The groups a layer's `members` (stroke indices) are written in: the id
+/// prefix of their line-kind groups, the opening tag of a part's sub-layer
+/// (which the caller writes and closes), and the members. Without parts:
+/// one group, the layer itself. With parts: a sub-layer per part that has
+/// members, labelled with the part's name.
+fn part_groups(
+    parts: Option<&PartLayers>,
+    label: &str,
+    members: &[usize],
+) -> Vec<(String, Option<String>, Vec<usize>)> {
+    let Some(parts) = parts else {
+        return vec![(label.to_string(), None, members.to_vec())];
+    };
+    (0..parts.names.len())
+        .filter_map(|p| {
+            let mine = parts.members_of(p, members);
+            if mine.is_empty() {
+                return None;
+            }
+            let id = PartLayers::layer_id(label, p);
+            let open = format!(
+                "<g id=\"{id}\" inkscape:groupmode=\"layer\" inkscape:label=\"{}\">\n",
+                escape(&parts.names[p])
+            );
+            Some((id, Some(open), mine))
+        })
+        .collect()
+}
+
+/// `members` split by line kind, in [`LineKind::ALL`] order, empty kinds left out.
+fn by_kind(drawing: &Drawing, members: &[usize]) -> Vec<(&'static str, Vec<usize>)> {
+    LineKind::ALL
+        .into_iter()
+        .map(|kind| {
+            let of: Vec<usize> = members
+                .iter()
+                .copied()
+                .filter(|&k| drawing.strokes[k].kind == kind)
+                .collect();
+            (kind.name(), of)
+        })
+        .filter(|(_, of)| !of.is_empty())
+        .collect()
 }
 
 /// The start of a layer's `<g>`, open for more attributes.
