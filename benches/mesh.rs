@@ -9,6 +9,9 @@
 //! subdivided mesh is also written to `target/bunny-1m.obj` for whole-process
 //! timings (`hyperfine`, `/usr/bin/time -v`), see docs/mesh.md.
 
+#[path = "../tests/common/mesh_writers.rs"]
+mod writers;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use fewlines::mesh::{draw_mesh, draw_trimesh, load, LoadReport, MeshOptions, TriMesh};
 use std::collections::HashMap;
@@ -71,6 +74,34 @@ fn benches(c: &mut Criterion) {
     g.bench_function("bunny/load", |b| {
         b.iter(|| load::load_obj_file(&path).unwrap())
     });
+    // The same bunny in every input format (issue 16), written once into
+    // target/bunny-formats/ with the test suite's writers.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bunny-formats");
+    std::fs::create_dir_all(&dir).unwrap();
+    let m = writers::Mesh {
+        positions: mesh.positions.clone(),
+        triangles: mesh.triangles.clone(),
+    };
+    let (n, nv) = (m.triangles.len(), m.positions.len());
+    let formats: Vec<(&str, Vec<u8>)> = vec![
+        ("obj", writers::obj(&[("bunny", &m)]).into_bytes()),
+        ("stl-binary", writers::stl_binary(&m)),
+        (
+            "stl-ascii",
+            writers::stl_ascii(&[("bunny", &m)]).into_bytes(),
+        ),
+        ("ply-ascii", writers::ply(&m, writers::Ply::Ascii, nv, n)),
+        ("ply-le", writers::ply(&m, writers::Ply::Little, nv, n)),
+        ("ply-be", writers::ply(&m, writers::Ply::Big, nv, n)),
+        ("glb", writers::glb(&[("bunny", &m)])),
+    ];
+    for (name, bytes) in &formats {
+        let file = dir.join(format!("bunny.{name}"));
+        std::fs::write(&file, bytes).unwrap();
+        g.bench_function(format!("bunny/load-{name}"), |b| {
+            b.iter(|| fewlines::mesh::input::load_file(&file, false).unwrap())
+        });
+    }
     g.bench_function("bunny/pipeline", |b| {
         b.iter(|| draw_trimesh(&mesh, LoadReport::default(), "bunny", &opts).unwrap())
     });

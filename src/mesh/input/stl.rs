@@ -7,6 +7,7 @@
 
 use crate::mesh::soup::Soup;
 use crate::{Error, Result};
+use rayon::prelude::*;
 use std::path::Path;
 
 /// Bytes of the binary header and count.
@@ -65,6 +66,11 @@ pub fn read_binary(bytes: &[u8], path: &Path) -> Result<Soup> {
 
 /// Reads an ASCII STL: every `solid … endsolid` is a part named by the
 /// word(s) after `solid`. Errors name the line.
+///
+/// An ASCII STL is several times the size of the same mesh as OBJ (every
+/// facet spells its three corners out in full), so the lines are read in
+/// parallel pieces into [`Statement`]s, and one sequential pass then checks
+/// their order and builds the soup.
 pub fn read_ascii(bytes: &[u8], path: &Path) -> Result<Soup> {
     let at = |n: usize, cause: &str| Error::bad_input(path, format!("line {n}: {cause}"));
     let text = std::str::from_utf8(bytes).map_err(|e| {
@@ -74,56 +80,160 @@ pub fn read_ascii(bytes: &[u8], path: &Path) -> Result<Soup> {
             .count();
         at(line, "binary data in an ASCII STL")
     })?;
+    let pieces = split_lines(text, PIECE_BYTES);
+    let firsts: Vec<usize> = pieces
+        .iter()
+        .scan(1, |line, p| {
+            let first = *line;
+            *line += p.bytes().filter(|&b| b == b'\n').count();
+            Some(first)
+        })
+        .collect();
+    let parsed: Vec<std::result::Result<Vec<Statement>, (usize, String)>> = pieces
+        .par_iter()
+        .zip(&firsts)
+        .map(|(p, &first)| statements(p, first))
+        .collect();
     let mut soup = Soup::default();
+    soup.positions.reserve(bytes.len() / 90);
     let mut part: Option<u32> = None;
-    let mut facet: Option<Vec<u32>> = None;
+    let mut facet = false;
+    let mut corners: Vec<u32> = Vec::with_capacity(3);
     let mut last = 0;
-    for (k, line) in text.lines().enumerate() {
-        let n = k + 1;
-        last = n;
-        let line = line.trim();
-        let mut words = line.split_whitespace();
-        let Some(word) = words.next() else {
-            continue;
-        };
-        match (word, part, facet.as_mut()) {
-            ("solid", None, _) => {
-                part = Some(soup.begin_part(line[5..].trim()));
-            }
-            ("endsolid", Some(_), None) => part = None,
-            ("facet", Some(_), None) => facet = Some(Vec::with_capacity(3)),
-            ("outer", Some(_), Some(_)) | ("endloop", Some(_), Some(_)) => {}
-            ("vertex", Some(_), Some(corners)) => {
-                let xyz: Vec<f32> = words
-                    .map(|w| w.parse::<f32>())
-                    .collect::<std::result::Result<_, _>>()
-                    .map_err(|_| at(n, "a vertex needs three numbers"))?;
-                if xyz.len() != 3 {
-                    return Err(at(n, "a vertex needs three numbers"));
+    for piece in parsed {
+        let piece = piece.map_err(|(n, why)| at(n, &why))?;
+        for st in piece {
+            let n = st.line as usize;
+            last = n;
+            match (st.what, part, facet) {
+                (What::Vertex(p), Some(_), true) => {
+                    corners.push(soup.positions.len() as u32);
+                    soup.positions.push(p);
                 }
-                if !xyz.iter().all(|v| v.is_finite()) {
-                    return Err(at(n, "a coordinate is NaN or infinite"));
+                (What::Loop, Some(_), true) => {}
+                (What::Facet, Some(_), false) => {
+                    facet = true;
+                    corners.clear();
                 }
-                corners.push(soup.positions.len() as u32);
-                soup.positions.push([xyz[0], xyz[1], xyz[2]]);
-            }
-            ("endfacet", Some(p), Some(corners)) => {
-                if corners.len() < 3 {
-                    return Err(at(
-                        n,
-                        &format!("a facet with {} vertices (needs 3)", corners.len()),
-                    ));
+                (What::EndFacet, Some(p), true) => {
+                    if corners.len() < 3 {
+                        return Err(at(
+                            n,
+                            &format!("a facet with {} vertices (needs 3)", corners.len()),
+                        ));
+                    }
+                    soup.push_polygon(&corners, p);
+                    facet = false;
                 }
-                soup.push_polygon(corners, p);
-                facet = None;
+                (What::Solid(name), None, _) => part = Some(soup.begin_part(name)),
+                (What::EndSolid, Some(_), false) => part = None,
+                (w, _, _) => {
+                    return Err(at(n, &format!("unexpected `{}` in an ASCII STL", w.word())))
+                }
             }
-            (w, _, _) => return Err(at(n, &format!("unexpected `{w}` in an ASCII STL"))),
         }
     }
-    if part.is_some() || facet.is_some() {
-        return Err(at(last, "the file ends before `endsolid` (truncated?)"));
+    if part.is_some() || facet {
+        return Err(at(
+            last.max(1),
+            "the file ends before `endsolid` (truncated?)",
+        ));
     }
     Ok(soup)
+}
+
+/// Bytes of text per piece read in parallel.
+const PIECE_BYTES: usize = 1 << 20;
+
+/// One non-blank line of an ASCII STL.
+struct Statement<'a> {
+    line: u32,
+    what: What<'a>,
+}
+
+/// What a line says.
+enum What<'a> {
+    Solid(&'a str),
+    EndSolid,
+    Facet,
+    Loop,
+    Vertex([f32; 3]),
+    EndFacet,
+    Other(&'a str),
+}
+
+impl What<'_> {
+    fn word(&self) -> &str {
+        match self {
+            What::Solid(_) => "solid",
+            What::EndSolid => "endsolid",
+            What::Facet => "facet",
+            What::Loop => "outer loop` or `endloop",
+            What::Vertex(_) => "vertex",
+            What::EndFacet => "endfacet",
+            What::Other(w) => w,
+        }
+    }
+}
+
+/// `text` cut after a newline about every `size` bytes.
+fn split_lines(text: &str, size: usize) -> Vec<&str> {
+    let mut pieces = Vec::new();
+    let mut rest = text;
+    while rest.len() > size {
+        let after = rest.as_bytes()[size..].iter().position(|&b| b == b'\n');
+        let cut = after.map_or(rest.len(), |i| size + i + 1);
+        let (a, b) = rest.split_at(cut);
+        pieces.push(a);
+        rest = b;
+    }
+    pieces.push(rest);
+    pieces
+}
+
+/// The statements of a piece whose first line is number `first`; a vertex
+/// whose numbers do not read is an error (line, cause).
+fn statements(
+    piece: &str,
+    first: usize,
+) -> std::result::Result<Vec<Statement<'_>>, (usize, String)> {
+    let mut out = Vec::with_capacity(piece.len() / 40);
+    for (k, line) in piece.split('\n').enumerate() {
+        let n = first + k;
+        let line = line.trim_ascii();
+        let cut = line
+            .bytes()
+            .position(|b| b.is_ascii_whitespace())
+            .unwrap_or(line.len());
+        let (word, rest) = line.split_at(cut);
+        let what = match word {
+            "" => continue,
+            "vertex" => {
+                let mut xyz = rest.split_ascii_whitespace().map(str::parse::<f32>);
+                let mut next = || match xyz.next() {
+                    Some(Ok(v)) if v.is_finite() => Ok(v),
+                    Some(Ok(_)) => Err((n, "a coordinate is NaN or infinite".to_string())),
+                    _ => Err((n, "a vertex needs three numbers".to_string())),
+                };
+                let p = [next()?, next()?, next()?];
+                if xyz.next().is_some() {
+                    return Err((n, "a vertex needs three numbers".into()));
+                }
+                What::Vertex(p)
+            }
+            "outer" | "endloop" => What::Loop,
+            "facet" => What::Facet,
+            "endfacet" => What::EndFacet,
+            "solid" => What::Solid(rest.trim()),
+            "endsolid" => What::EndSolid,
+            w => What::Other(w),
+        };
+        out.push(Statement {
+            line: n as u32,
+            what,
+        });
+    }
+    Ok(out)
 }
 
 #[cfg(test)]
@@ -179,5 +289,25 @@ mod tests {
         assert!(e(&format!("solid x\n{facet}")).contains("truncated"));
         assert!(e("solid x\nfacet\nendfacet\nendsolid\n").contains("line 3"));
         assert!(e("solid x\nbogus\n").contains("unexpected `bogus`"));
+    }
+
+    #[test]
+    fn pieces_cut_at_line_ends_and_keep_every_byte() {
+        let text = "solid ä\nfacet\nvertex 1 2 3\n\nendfacet\nendsolid\n";
+        for size in [1, 5, 12, 100] {
+            let pieces = split_lines(text, size);
+            assert_eq!(pieces.concat(), text);
+            assert!(pieces[..pieces.len() - 1].iter().all(|p| p.ends_with('\n')));
+        }
+        let st = statements("\n  vertex 1 2 3\n", 7).unwrap();
+        assert_eq!(st.len(), 1);
+        assert!(matches!(
+            st[0],
+            Statement {
+                line: 8,
+                what: What::Vertex([1.0, 2.0, 3.0])
+            }
+        ));
+        assert_eq!(statements("vertex 1 x 3", 40).err().unwrap().0, 40);
     }
 }
