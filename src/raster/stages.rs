@@ -78,7 +78,12 @@ pub fn strokes_key(opts: &ImageOptions) -> StrokeParams {
 
 /// The strokes stage: each path becomes a stroke with its width and
 /// opacity (§5), or is left out (too short, too fine, too blurred).
-pub fn strokes(linked: &Linked, ridges: &Ridges, fields: &Fields, opts: &ImageOptions) -> Vec<Stroke> {
+pub fn strokes(
+    linked: &Linked,
+    ridges: &Ridges,
+    fields: &Fields,
+    opts: &ImageOptions,
+) -> Vec<Stroke> {
     let params = strokes_key(opts);
     linked
         .paths

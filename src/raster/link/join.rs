@@ -6,7 +6,7 @@
 use super::super::cluster::line_pixels;
 use super::super::cost::link_cost;
 use super::super::ridge::Ridges;
-use super::trace::Chain;
+use super::Chain;
 
 /// Least |n_i·n_j| of two chain ends that may join (30°).
 const LIKE_NORMALS: f32 = 0.866;

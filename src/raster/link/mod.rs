@@ -21,6 +21,16 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use trace::{trace_chains, TraceParams};
 
+/// What a traced chain is made of: [`trace`] makes chains, [`join`] joins
+/// their ends (here, so that neither file needs the other's types).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    /// Pixel indices (row-major) in order, bridge pixels included.
+    pub pixels: Vec<usize>,
+    /// Whether the last pixel joins the first.
+    pub closed: bool,
+}
+
 /// How ridge pixels become strokes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -27,15 +27,7 @@ use super::super::cluster::{line_pixels, neighbours};
 use super::super::cost::link_cost;
 use super::super::ridge::Ridges;
 use super::join::join_ends;
-
-/// What a traced chain is made of.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Chain {
-    /// Pixel indices (row-major) in order, bridge pixels included.
-    pub pixels: Vec<usize>,
-    /// Whether the last pixel joins the first.
-    pub closed: bool,
-}
+use super::Chain;
 
 /// Thresholds of the tracing.
 #[derive(Clone, Copy, Debug, PartialEq)]
