@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fewlines::pipeline::{backend::Backend, ImagePipeline};
-use fewlines::raster::{fields, gradient, load, ImageOptions};
+use fewlines::raster::{fields, gradient, link, load, ImageOptions};
 use std::path::Path;
 
 fn photo(name: &str, side: u32) -> Option<image::DynamicImage> {
@@ -35,6 +35,23 @@ fn benches(c: &mut Criterion) {
         });
         group.bench_function("gradient+fields", |b| {
             b.iter(|| fields::compute_fields(&gradient::sobel(&lum, s, s), &opts.field_params()))
+        });
+        // Linking alone, on the ridges of a real run: its cost per ridge
+        // pixel should stay flat from 512² to 2048² (linear growth).
+        let mut staged = ImagePipeline::new(&img, Backend::Cpu);
+        staged.set_options(opts.clone());
+        staged.run().unwrap();
+        let stages = staged.stages().unwrap();
+        let ridge_pixels = stages.ridges.is_ridge.iter().filter(|&&r| r).count();
+        eprintln!("astronaut-{side}: {ridge_pixels} ridge pixels");
+        group.bench_function("linking", |b| {
+            b.iter(|| {
+                link::link(
+                    stages.ridges,
+                    &stages.fields.likelihood,
+                    &opts.link_params(),
+                )
+            })
         });
         group.bench_function("strokes", |b| {
             b.iter(|| {
