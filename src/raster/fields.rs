@@ -269,6 +269,49 @@ mod tests {
     }
 
     #[test]
+    fn blurriness_and_feature_scale_do_not_depend_on_the_rest_of_the_picture() {
+        // A soft vertical edge on the left; the second picture adds a sharp,
+        // high-contrast checkerboard far to the right. Min–max normalised
+        // fields would rescale the edge's b and f; absolute ones keep them.
+        let (w, h) = (120, 40);
+        let soft = |x: usize| 0.3 + 0.2 * ((x as f32 - 20.0) / 3.0).tanh();
+        let alone: Vec<f32> = (0..w * h).map(|i| soft(i % w)).collect();
+        let busy: Vec<f32> = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                if x >= 80 {
+                    if (x / 4 + y / 4) % 2 == 0 {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                } else {
+                    soft(x)
+                }
+            })
+            .collect();
+        let a = compute_fields(&sobel(&alone, w, h), &FieldParams::default());
+        let b = compute_fields(&sobel(&busy, w, h), &FieldParams::default());
+        for y in 10..30 {
+            for x in 16..25 {
+                let i = y * w + x;
+                assert!(
+                    (a.blurriness[i] - b.blurriness[i]).abs() < 1e-4,
+                    "b at {x},{y}"
+                );
+                assert!(
+                    (a.feature_scale[i] - b.feature_scale[i]).abs() < 1e-4,
+                    "f at {x},{y}"
+                );
+            }
+        }
+        // The soft edge is blurrier than the checkerboard's sharp edges.
+        let edge = 20 * w + 20;
+        let sharp = 20 * w + 84;
+        assert!(b.blurriness[edge] > b.blurriness[sharp]);
+    }
+
+    #[test]
     fn result_does_not_depend_on_thread_count() {
         let (w, h) = (48, 70);
         let lum: Vec<f32> = (0..w * h)
