@@ -207,14 +207,7 @@ impl MeshArgs {
         if let Some(m) = self.order {
             o.order = usize::from(m);
         }
-        macro_rules! given {
-            ($($field:ident),*) => {
-                $(if let Some(v) = self.$field {
-                    o.$field = v;
-                })*
-            };
-        }
-        given!(
+        overlay_given!(self, o;
             crease,
             cap_threshold,
             pit_threshold,

@@ -1,6 +1,17 @@
 //! The command line: argument parsing and the commands. The only part of
 //! fewlines that prints.
 
+/// `overlay_given!(self, o; a, b, …)`: for each named field that the
+/// command line gave (`Some`), put its value into the options record `o`.
+/// Defined before the modules so that every one of them can use it.
+macro_rules! overlay_given {
+    ($args:ident, $o:ident; $($field:ident),* $(,)?) => {
+        $(if let Some(v) = $args.$field {
+            $o.$field = v;
+        })*
+    };
+}
+
 pub mod guide;
 pub mod help;
 pub mod image;

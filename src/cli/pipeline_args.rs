@@ -89,14 +89,7 @@ impl PipelineArgs {
     /// where this run computes, not what the drawing is.
     pub fn overlay(&self, base: ImageOptions) -> ImageOptions {
         let mut o = base;
-        macro_rules! given {
-            ($($field:ident),*) => {
-                $(if let Some(v) = self.$field {
-                    o.$field = v;
-                })*
-            };
-        }
-        given!(
+        overlay_given!(self, o;
             small_kernel,
             large_kernel,
             ridge_high,

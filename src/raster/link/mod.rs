@@ -107,11 +107,11 @@ pub fn link(ridges: &Ridges, likelihood: &[f32], params: &LinkParams) -> Linked 
             };
             let (paths, salience) = trace_chains(ridges, likelihood, &trace)
                 .into_iter()
-                .map(|c| PixelPath {
-                    pixels: c.pixels,
-                    closed: c.closed,
-                })
-                .map(|p| {
+                .map(|c| {
+                    let p = PixelPath {
+                        pixels: c.pixels,
+                        closed: c.closed,
+                    };
                     let s = salience_of(&p);
                     (p, s)
                 })
