@@ -47,8 +47,17 @@ pub fn render_marks(
         )));
     }
     let (w, h) = (w as usize, h as usize);
-    // Visible marks only, in drawing order; in plotter mode the pen paths.
-    let drawn: Vec<Mark> = match plan {
+    // In the SVG's order: the visible marks (in plotter mode the pen
+    // paths), then the hidden ones (in the style's hidden look: dashed,
+    // thinner, lighter), which the SVG's `hidden` layer shows over them.
+    let with_visibility = |visible: bool| {
+        marks
+            .iter()
+            .flatten()
+            .filter(move |m| drawing.strokes[m.stroke].visible == visible)
+            .cloned()
+    };
+    let mut drawn: Vec<Mark> = match plan {
         Some(plan) => {
             let template = marks.iter().flatten().next();
             plan.pens
@@ -57,28 +66,43 @@ pub fn render_marks(
                 .filter_map(|(pen, p)| template.map(|t| Plan::preview_mark(pen, p, t)))
                 .collect()
         }
-        None => marks
-            .iter()
-            .flatten()
-            .filter(|m| drawing.strokes[m.stroke].visible)
-            .cloned()
-            .collect(),
+        None => with_visibility(true).collect(),
     };
-    let meshes: Vec<Mesh> = drawn.par_iter().map(|m| tessellate(m, scale)).collect();
+    drawn.extend(with_visibility(false));
     let spec = &style.spec.texture;
     let textured = plan.is_none();
+    let texture = style
+        .stroke_texture
+        .as_deref()
+        .filter(|_| textured && spec.stroke_strength > 0.0);
+    let outlines: Vec<Option<tiny_skia::Path>> = drawn
+        .par_iter()
+        .map(|m| skia_path(&super::svg::mark_outline(m), scale))
+        .collect();
+    // Triangles only carry the texture coordinates: without a texture no
+    // mark needs them.
+    let meshes: Vec<Option<Mesh>> = drawn
+        .par_iter()
+        .map(|m| texture.map(|_| tessellate(m, scale)))
+        .collect();
+    let mean_factor = super::raster::texture_factor(texture, spec.stroke_strength) as f32;
     let layers: Vec<Layer> = drawn
         .iter()
+        .zip(&outlines)
         .zip(&meshes)
-        .map(|(m, mesh)| Layer {
-            mesh,
-            colour: linear(m.colour),
-            opacity: m.opacity as f32,
-            texture: style.stroke_texture.as_deref().filter(|_| textured),
-            strength: spec.stroke_strength as f32,
-            repeat: (spec.stroke_repeat * m.width).max(1.0) as f32,
-            offset: ((m.stroke as u64).wrapping_mul(0x9E37_79B9) % 1000) as f32 / 1000.0
-                + m.pass as f32 * 0.37,
+        .filter_map(|((m, outline), mesh)| {
+            Some(Layer {
+                outline: outline.as_ref()?,
+                mesh: mesh.as_ref(),
+                colour: linear(m.colour),
+                opacity: m.opacity as f32,
+                texture,
+                strength: spec.stroke_strength as f32,
+                repeat: (spec.stroke_repeat * m.width).max(1.0) as f32,
+                offset: ((m.stroke as u64).wrapping_mul(0x9E37_79B9) % 1000) as f32 / 1000.0
+                    + m.pass as f32 * 0.37,
+                mean_factor,
+            })
         })
         .collect();
     let paper = Paper {
@@ -93,6 +117,47 @@ pub fn render_marks(
     };
     let rgb = paint(w, h, &paper, &layers);
     encode_rgb(&rgb, w as u32, h as u32)
+}
+
+/// `path` (canvas pixels) as a tiny-skia path in output pixels at `scale`;
+/// `None` when it is empty or not finite.
+fn skia_path(path: &kurbo::BezPath, scale: f64) -> Option<tiny_skia::Path> {
+    use kurbo::PathEl;
+    let mut b =
+        tiny_skia::PathBuilder::with_capacity(path.elements().len(), 3 * path.elements().len());
+    let p = |q: kurbo::Point| ((q.x * scale) as f32, (q.y * scale) as f32);
+    for el in path.elements() {
+        match *el {
+            PathEl::MoveTo(a) => {
+                let (x, y) = p(a);
+                b.move_to(x, y);
+            }
+            PathEl::LineTo(a) => {
+                let (x, y) = p(a);
+                b.line_to(x, y);
+            }
+            PathEl::QuadTo(a, c) => {
+                let ((x1, y1), (x, y)) = (p(a), p(c));
+                b.quad_to(x1, y1, x, y);
+            }
+            PathEl::CurveTo(a, c, d) => {
+                let ((x1, y1), (x2, y2), (x, y)) = (p(a), p(c), p(d));
+                b.cubic_to(x1, y1, x2, y2, x, y);
+            }
+            PathEl::ClosePath => b.close(),
+        }
+    }
+    b.finish()
+}
+
+/// Encodes greyscale bytes as PNG (best compression: textures embedded in
+/// an SVG are small and written once).
+pub fn encode_grey(grey: &[u8], width: u32, height: u32) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    PngEncoder::new_with_quality(&mut out, CompressionType::Best, FilterType::Adaptive)
+        .write_image(grey, width, height, image::ExtendedColorType::L8)
+        .map_err(|e| Error::BadParameter(format!("cannot encode PNG: {e}")))?;
+    Ok(out)
 }
 
 /// Encodes RGB bytes as PNG (fast compression, adaptive filters).

@@ -1,13 +1,16 @@
-//! A small software rasteriser for textured triangles: coverage
-//! anti-aliasing from the signed distances of each pixel centre to the
-//! triangle's edges (shared edges of a strip add up to full coverage), the
-//! stroke texture sampled at the interpolated (distance along, side), and
-//! the paper grain in page space. Bands of rows run in parallel; within a
-//! band marks composite in drawing order, so the result is deterministic.
+//! A small software rasteriser for styled marks. Each mark's coverage is
+//! its filled outline — the very path the SVG and PDF hold — anti-aliased
+//! by tiny-skia, the rasteriser resvg draws SVGs with, so the preview's
+//! geometry is the vector file's. The stroke texture, sampled at the
+//! (distance along, side) that the mark's lyon triangles interpolate,
+//! scales that coverage; the paper grain shades the page and thins the
+//! strokes in its valleys. Bands of rows run in parallel; within a band
+//! marks composite in drawing order, so the result is deterministic.
 
 use super::tessellate::Mesh;
 use crate::style::Texture;
 use rayon::prelude::*;
+use resvg::tiny_skia;
 
 /// Rows per parallel band.
 const BAND: usize = 32;
@@ -25,11 +28,18 @@ pub struct Paper<'a> {
     pub tile: f32,
 }
 
+/// How much of the paper colour the grain's valleys take away, per unit of
+/// grain strength (the SVG's and PDF's paper layer use the same).
+pub const PAPER_SHADE: f32 = 0.15;
+
 /// One mark ready to rasterise.
 #[derive(Clone, Copy, Debug)]
 pub struct Layer<'a> {
-    /// Its triangles in output pixels.
-    pub mesh: &'a Mesh,
+    /// Its filled outline in output pixels (nonzero rule).
+    pub outline: &'a tiny_skia::Path,
+    /// Its triangles in output pixels, carrying the texture coordinates;
+    /// needed only with a texture.
+    pub mesh: Option<&'a Mesh>,
     /// Colour 0..1.
     pub colour: [f32; 3],
     /// Opacity 0..1.
@@ -42,22 +52,44 @@ pub struct Layer<'a> {
     pub repeat: f32,
     /// Offset along the texture, so strokes do not all start alike.
     pub offset: f32,
+    /// The texture's mean factor on coverage ([`texture_factor`]), used
+    /// where no triangle says where in the texture a pixel lies (the
+    /// outline's anti-aliased rim).
+    pub mean_factor: f32,
 }
 
+/// The mean factor a stroke texture applied at `strength` puts on
+/// coverage: 1 − strength · (1 − mean texel). The SVG and PDF give each
+/// mark this factor in its opacity.
+pub fn texture_factor(texture: Option<&Texture>, strength: f64) -> f64 {
+    texture.map_or(1.0, |t| 1.0 - strength * (1.0 - t.mean()))
+}
+
+/// The grain at output pixel centre (x, y): texel centres sit on pixel
+/// centres when a tile is as many pixels as the texture has texels, as
+/// they do in an SVG `<image>`.
 fn grain_at(paper: &Paper, x: f32, y: f32) -> f32 {
     match paper.grain {
         Some(g) => g.sample(
-            x / paper.tile * g.width as f32,
-            y / paper.tile * g.height as f32,
+            x / paper.tile * g.width as f32 - 0.5,
+            y / paper.tile * g.height as f32 - 0.5,
         ),
         None => 1.0,
     }
 }
 
+/// The pixel rectangle `bounds` (x0, y0, x1, y1 in output pixels) touches
+/// within a `width`-wide band of rows `y0..y1`, or `None`.
+fn touched(bounds: tiny_skia::Rect, width: usize, band: (usize, usize)) -> Option<Clip> {
+    let x0 = (bounds.left() - 1.0).floor().max(0.0) as usize;
+    let x1 = ((bounds.right() + 1.0).ceil().max(0.0) as usize).min(width);
+    let y0 = ((bounds.top() - 1.0).floor().max(0.0) as usize).max(band.0);
+    let y1 = ((bounds.bottom() + 1.0).ceil().max(0.0) as usize).min(band.1);
+    (x0 < x1 && y0 < y1).then_some(Clip { x0, x1, y0, y1 })
+}
+
 /// Rasterises `layers` in order over `paper` into `width`×`height` RGB bytes.
 pub fn rasterise(width: usize, height: usize, paper: &Paper, layers: &[Layer]) -> Vec<u8> {
-    let bounds: Vec<Option<(f32, f32, f32, f32)>> =
-        layers.iter().map(|l| l.mesh.bounds()).collect();
     let mut out = vec![0u8; width * height * 3];
     out.par_chunks_mut(BAND * width * 3)
         .enumerate()
@@ -68,46 +100,58 @@ pub fn rasterise(width: usize, height: usize, paper: &Paper, layers: &[Layer]) -
             for r in 0..rows {
                 for x in 0..width {
                     let g = grain_at(paper, x as f32 + 0.5, (y0 + r) as f32 + 0.5);
-                    let shade = 1.0 - 0.15 * paper.strength * (1.0 - g);
+                    let shade = 1.0 - PAPER_SHADE * paper.strength * (1.0 - g);
                     let i = (r * width + x) * 3;
                     for c in 0..3 {
                         rgb[i + c] = paper.colour[c] * shade;
                     }
                 }
             }
-            let mut acc: Vec<f32> = Vec::new();
-            for (layer, b) in layers.iter().zip(&bounds) {
-                let Some((bx0, by0, bx1, by1)) = *b else {
+            let mut textured: Vec<f32> = Vec::new();
+            let mut plain: Vec<f32> = Vec::new();
+            for layer in layers {
+                let Some(clip) = touched(layer.outline.bounds(), width, (y0, y0 + rows)) else {
                     continue;
                 };
-                let cx0 = (bx0 - 1.0).floor().max(0.0) as usize;
-                let cx1 = ((bx1 + 1.0).ceil().max(0.0) as usize).min(width);
-                let cy0 = ((by0 - 1.0).floor().max(0.0) as usize).max(y0);
-                let cy1 = ((by1 + 1.0).ceil().max(0.0) as usize).min(y0 + rows);
-                if cx0 >= cx1 || cy0 >= cy1 || layer.opacity <= 0.0 {
+                if layer.opacity <= 0.0 {
                     continue;
                 }
-                let bw = cx1 - cx0;
-                acc.clear();
-                acc.resize(bw * (cy1 - cy0), 0.0);
-                let clip = Clip {
-                    x0: cx0,
-                    x1: cx1,
-                    y0: cy0,
-                    y1: cy1,
+                let (bw, bh) = (clip.x1 - clip.x0, clip.y1 - clip.y0);
+                let Some(mut mask) = tiny_skia::Mask::new(bw as u32, bh as u32) else {
+                    continue;
                 };
-                for tri in layer.mesh.indices.chunks_exact(3) {
-                    triangle(layer, tri, &clip, &mut acc);
+                mask.fill_path(
+                    layer.outline,
+                    tiny_skia::FillRule::Winding,
+                    true,
+                    tiny_skia::Transform::from_translate(-(clip.x0 as f32), -(clip.y0 as f32)),
+                );
+                let texture = layer.texture.zip(layer.mesh);
+                if let Some((_, mesh)) = texture {
+                    textured.clear();
+                    textured.resize(bw * bh, 0.0);
+                    plain.clear();
+                    plain.resize(bw * bh, 0.0);
+                    for tri in mesh.indices.chunks_exact(3) {
+                        triangle(layer, mesh, tri, &clip, &mut textured, &mut plain);
+                    }
                 }
-                for y in cy0..cy1 {
-                    for x in cx0..cx1 {
-                        let a = acc[(y - cy0) * bw + (x - cx0)];
-                        if a <= 0.0 {
+                let rim = layer.mean_factor;
+                for y in clip.y0..clip.y1 {
+                    for x in clip.x0..clip.x1 {
+                        let j = (y - clip.y0) * bw + (x - clip.x0);
+                        let cov = f32::from(mask.data()[j]) / 255.0;
+                        if cov <= 0.0 {
                             continue;
                         }
+                        let factor = match texture {
+                            Some(_) if plain[j] > 1e-3 => (textured[j] / plain[j]).min(1.0),
+                            Some(_) => rim,
+                            None => 1.0,
+                        };
                         let g = grain_at(paper, x as f32 + 0.5, y as f32 + 0.5);
                         let keep = 1.0 - paper.strength * (1.0 - g);
-                        let alpha = a.min(1.0) * layer.opacity * keep;
+                        let alpha = cov * factor * layer.opacity * keep;
                         let i = ((y - y0) * width + x) * 3;
                         for c in 0..3 {
                             rgb[i + c] += (layer.colour[c] - rgb[i + c]) * alpha;
@@ -130,9 +174,18 @@ struct Clip {
     y1: usize,
 }
 
-/// Adds one triangle's textured coverage into `acc` (the clip rectangle).
-fn triangle(layer: &Layer, tri: &[u32], clip: &Clip, acc: &mut [f32]) {
-    let v = &layer.mesh.vertices;
+/// Adds one triangle's coverage into `plain` and its coverage scaled by
+/// the stroke texture into `textured` (both over the clip rectangle); their
+/// ratio is the texture's factor at each pixel.
+fn triangle(
+    layer: &Layer,
+    mesh: &Mesh,
+    tri: &[u32],
+    clip: &Clip,
+    textured: &mut [f32],
+    plain: &mut [f32],
+) {
+    let v = &mesh.vertices;
     let (Some(a), Some(b), Some(c)) = (
         v.get(tri[0] as usize),
         v.get(tri[1] as usize),
@@ -193,6 +246,7 @@ fn triangle(layer: &Layer, tri: &[u32], clip: &Clip, acc: &mut [f32]) {
             if cov.is_nan() || cov <= 0.0 {
                 continue;
             }
+            let bare = cov;
             if let Some(t) = tex {
                 // Barycentric weights from the distances, clamped inside.
                 let h = [d[0].max(0.0), d[1].max(0.0), d[2].max(0.0)];
@@ -206,7 +260,8 @@ fn triangle(layer: &Layer, tri: &[u32], clip: &Clip, acc: &mut [f32]) {
                 cov *= 1.0 - layer.strength * (1.0 - s);
             }
             let i = (y - clip.y0) * bw + (x - clip.x0);
-            acc[i] = (acc[i] + cov.min(limit)).min(1.0);
+            textured[i] += cov.min(limit);
+            plain[i] += bare.min(limit);
         }
     }
 }
@@ -216,20 +271,29 @@ mod tests {
     use super::*;
     use crate::render::tessellate::Vertex;
 
-    fn square(x0: f32, y0: f32, x1: f32, y1: f32) -> Mesh {
-        let v = |x, y| Vertex {
+    fn square_outline(x0: f32, y0: f32, x1: f32, y1: f32) -> tiny_skia::Path {
+        tiny_skia::PathBuilder::from_rect(tiny_skia::Rect::from_ltrb(x0, y0, x1, y1).unwrap())
+    }
+
+    fn square_mesh(x0: f32, y0: f32, x1: f32, y1: f32) -> Mesh {
+        let v = |x, y, side| Vertex {
             x,
             y,
-            along: 0.0,
-            side: 0.0,
+            along: x,
+            side,
         };
         Mesh {
-            vertices: vec![v(x0, y0), v(x1, y0), v(x1, y1), v(x0, y1)],
+            vertices: vec![
+                v(x0, y0, 0.0),
+                v(x1, y0, 0.0),
+                v(x1, y1, 1.0),
+                v(x0, y1, 1.0),
+            ],
             indices: vec![0, 1, 2, 0, 2, 3],
         }
     }
 
-    fn paint(mesh: &Mesh) -> Vec<u8> {
+    fn paint(outline: &tiny_skia::Path, mesh: Option<&Mesh>, texture: Option<&Texture>) -> Vec<u8> {
         let paper = Paper {
             colour: [1.0; 3],
             grain: None,
@@ -237,20 +301,22 @@ mod tests {
             tile: 64.0,
         };
         let layer = Layer {
+            outline,
             mesh,
             colour: [0.0; 3],
             opacity: 1.0,
-            texture: None,
-            strength: 0.0,
+            texture,
+            strength: 1.0,
             repeat: 10.0,
             offset: 0.0,
+            mean_factor: texture_factor(texture, 1.0) as f32,
         };
         rasterise(8, 40, &paper, &[layer])
     }
 
     #[test]
-    fn shared_edges_leave_no_seam_and_edges_are_antialiased() {
-        let img = paint(&square(2.0, 2.0, 6.0, 38.5));
+    fn coverage_is_the_outline_antialiased() {
+        let img = paint(&square_outline(2.0, 2.0, 6.0, 38.5), None, None);
         let px = |x: usize, y: usize| img[(y * 8 + x) * 3];
         for y in 2..38 {
             for x in 2..6 {
@@ -260,9 +326,32 @@ mod tests {
         assert_eq!(px(1, 10), 255);
         assert_eq!(px(7, 10), 255);
         assert!(
-            (px(3, 38) as i32 - 128).abs() <= 2,
+            (px(3, 38) as i32 - 128).abs() <= 3,
             "half-covered row: {}",
             px(3, 38)
         );
+    }
+
+    #[test]
+    fn the_stroke_texture_scales_coverage_by_side() {
+        // Top half of the texture (side 0) is empty, the bottom half full:
+        // at full strength the mark's left side stays paper, its right side ink.
+        let mut data = vec![0u8; 8 * 8];
+        data[32..].fill(255);
+        let texture = Texture {
+            width: 8,
+            height: 8,
+            data,
+        };
+        let (outline, mesh) = (
+            square_outline(0.0, 0.0, 8.0, 40.0),
+            square_mesh(0.0, 0.0, 8.0, 40.0),
+        );
+        let img = paint(&outline, Some(&mesh), Some(&texture));
+        let px = |x: usize, y: usize| img[(y * 8 + x) * 3];
+        assert!(px(4, 5) > 200, "side 0.13: {}", px(4, 5));
+        assert!(px(4, 35) < 50, "side 0.88: {}", px(4, 35));
+        let flat = paint(&outline, None, None);
+        assert_eq!(flat[(5 * 8 + 4) * 3], 0, "untextured, all ink");
     }
 }

@@ -53,11 +53,39 @@ impl Mesh {
 
 /// Tessellates `mark` at `scale` output pixels per canvas pixel.
 pub fn tessellate(mark: &Mark, scale: f64) -> Mesh {
+    let mesh = tessellate_joined(mark, scale, LineJoin::MiterClip);
+    if within_reach(mark, scale, &mesh) {
+        return mesh;
+    }
+    // Clipped miters on a short, sharply turning centre line (a speck many
+    // times narrower than it is wide) can throw a spike across the page;
+    // round joins cannot.
+    tessellate_joined(mark, scale, LineJoin::Round)
+}
+
+/// True when every vertex of `mesh` lies within the mark's widest reach of
+/// its centre line's bounding box.
+fn within_reach(mark: &Mark, scale: f64, mesh: &Mesh) -> bool {
+    use kurbo::Shape;
+    let Some((x0, y0, x1, y1)) = mesh.bounds() else {
+        return true;
+    };
+    let widest = mark.profile.iter().fold(1.0f32, |a, &b| a.max(b));
+    let reach = (mark.width * f64::from(widest) + 1.0) * scale;
+    let b = mark.centre.bounding_box();
+    let b = kurbo::Rect::new(b.x0 * scale, b.y0 * scale, b.x1 * scale, b.y1 * scale)
+        .inflate(reach, reach);
+    let inside = |x: f32, y: f32| b.contains(kurbo::Point::new(f64::from(x), f64::from(y)));
+    inside(x0, y0) && inside(x1, y1)
+}
+
+/// [`tessellate`] with the given line join.
+fn tessellate_joined(mark: &Mark, scale: f64, join: LineJoin) -> Mesh {
     let mut buffers: VertexBuffers<Vertex, u32> = VertexBuffers::new();
     let mut tess = StrokeTessellator::new();
     let options = StrokeOptions::default()
         .with_variable_line_width(0)
-        .with_line_join(LineJoin::MiterClip)
+        .with_line_join(join)
         .with_miter_limit(2.0)
         .with_line_cap(LineCap::Round)
         .with_tolerance(0.15);
@@ -183,6 +211,23 @@ mod tests {
         assert!((far - 30.0).abs() < 2.5, "advancement in canvas px: {far}");
         assert!(m.vertices.iter().any(|v| v.side == 0.0));
         assert!(m.vertices.iter().any(|v| v.side == 1.0));
+    }
+
+    #[test]
+    fn a_speck_wider_than_long_throws_no_spike() {
+        // A stroke of the bunny drawn in pastel: 1 px of centre line that
+        // doubles back, 7.8 px wide. Clipped miters sent a spike 300 px up.
+        let mut c = BezPath::new();
+        c.move_to((351.34, 701.12));
+        c.curve_to((351.18, 700.57), (350.89, 701.61), (351.06, 701.99));
+        let mut m = mark(7.8, 0.35);
+        m.centre = c.clone();
+        m.pieces = vec![c];
+        let (x0, y0, x1, y1) = tessellate(&m, 1.0).bounds().unwrap();
+        assert!(
+            x0 > 340.0 && y0 > 690.0 && x1 < 362.0 && y1 < 712.0,
+            "{x0} {y0} {x1} {y1}"
+        );
     }
 
     #[test]

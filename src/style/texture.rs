@@ -50,6 +50,12 @@ impl Texture {
         })
     }
 
+    /// The mean texel, 0..1.
+    pub fn mean(&self) -> f64 {
+        let sum: u64 = self.data.iter().map(|&v| u64::from(v)).sum();
+        sum as f64 / (255.0 * self.data.len().max(1) as f64)
+    }
+
     /// Bilinear sample at texel coordinates, wrapping in both directions.
     #[inline]
     pub fn sample(&self, x: f32, y: f32) -> f32 {
