@@ -127,8 +127,23 @@ pub enum SourceImage {
         /// The encoded bytes.
         bytes: Vec<u8>,
     },
+    /// A link to the image file, `href` relative to the SVG's folder
+    /// (`--source link`); the PDF and PNG leave it out.
+    Linked {
+        /// The link as written in `xlink:href`.
+        href: String,
+    },
     /// No source to embed.
     None,
+}
+
+/// What the provenance records of an input: its file name only, never the
+/// folders it was read from (an absolute path says who and where).
+pub fn recorded_name(path: &std::path::Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
 }
 
 /// A whole line drawing on a canvas of `width`×`height` pixels.

@@ -28,6 +28,7 @@ pub mod gpu;
 pub mod guide;
 pub mod mesh;
 pub mod parts;
+pub mod percent;
 pub mod pipeline;
 pub mod raster;
 pub mod render;

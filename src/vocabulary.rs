@@ -31,12 +31,17 @@ pub const PROVENANCE_ID: &str = "fewlines-provenance";
 pub const DEFS_ID: &str = "fewlines-defs";
 /// The id of the paper-grain mask of textured styles.
 pub const GRAIN_MASK_ID: &str = "fewlines-grain";
+/// The id of the pattern that tiles the paper-grain texture over the page.
+pub const GRAIN_TILE_ID: &str = "fewlines-grain-tile";
 /// The id of the embedded source `<image>`.
 pub const SOURCE_IMAGE_ID: &str = "source-image";
 
 /// The Inkscape layers of a drawing, in document order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Layer {
+    /// The style's paper: its colour and grain (only for styles with
+    /// either); locked.
+    Paper,
     /// The input image (or a mesh's shaded render): hidden and locked.
     Source,
     /// One filled path per stroke, a sub-group per line kind.
@@ -51,7 +56,8 @@ pub enum Layer {
 
 impl Layer {
     /// Every layer, in document order.
-    pub const ALL: [Layer; 5] = [
+    pub const ALL: [Layer; 6] = [
+        Layer::Paper,
         Layer::Source,
         Layer::Lines,
         Layer::Hidden,
@@ -62,6 +68,7 @@ impl Layer {
     /// The `inkscape:label` (also the PDF layer's name).
     pub const fn label(self) -> &'static str {
         match self {
+            Layer::Paper => "paper",
             Layer::Source => "source",
             Layer::Lines => "lines",
             Layer::Hidden => "hidden",
@@ -73,6 +80,7 @@ impl Layer {
     /// The element id.
     pub const fn id(self) -> &'static str {
         match self {
+            Layer::Paper => "layer-paper",
             Layer::Source => "layer-source",
             Layer::Lines => "layer-lines",
             Layer::Hidden => "layer-hidden",
@@ -89,7 +97,10 @@ impl Layer {
     /// Whether a re-run replaces it: the layers fewlines draws. The source
     /// is replaced only for a new source, the guidance layer never.
     pub fn regenerated(self) -> bool {
-        matches!(self, Layer::Lines | Layer::Hidden | Layer::Centerlines)
+        matches!(
+            self,
+            Layer::Paper | Layer::Lines | Layer::Hidden | Layer::Centerlines
+        )
     }
 }
 

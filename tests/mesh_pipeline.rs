@@ -288,7 +288,7 @@ fn the_drawing_carries_source_render_and_provenance() {
                 "shaded torus {centre_ring}"
             );
         }
-        fewlines::SourceImage::None => panic!("no source render"),
+        other => panic!("no embedded source render: {other:?}"),
     }
     let p = &d.provenance;
     assert_eq!(p.input_kind, "mesh");

@@ -70,13 +70,23 @@ fn identical_input_gives_identical_bytes() {
 }
 
 #[test]
-fn svg_physical_size_keeps_the_viewbox() {
+fn svg_physical_size_keeps_the_pixel_grid() {
     let d = image_drawing();
     let mut o = options("ink");
     o.size = PhysicalSize::Page(210.0, 297.0);
     let svg = String::from_utf8(bytes(&d, Format::Svg, &o)).unwrap();
+    // A page: the viewBox is the page in canvas pixels (190 mm for 256 px
+    // inside the 10 mm margin), the canvas at the origin of user space.
+    let s = 256.0 / 190.0;
+    let vb = format!(
+        "viewBox=\"{} {} {} {}\"",
+        fewlines::render::svg::num(-10.0 * s),
+        fewlines::render::svg::num(-53.5 * s),
+        fewlines::render::svg::num(210.0 * s),
+        fewlines::render::svg::num(297.0 * s)
+    );
     assert!(
-        svg.contains("width=\"210mm\" height=\"297mm\" viewBox=\"0 0 256 256\""),
+        svg.contains(&format!("width=\"210mm\" height=\"297mm\" {vb}")),
         "{}",
         &svg[..400]
     );

@@ -332,7 +332,7 @@ fn to_bezpath(data: &usvg::tiny_skia_path::Path, ts: Affine, non_finite: &mut us
 
 /// The map from usvg's canvas (the root viewport in px, where usvg applies
 /// the viewBox) to image pixels: the inverse of the viewBox transform
-/// (with `preserveAspectRatio`), then the viewBox onto the pixel grid.
+/// (with `preserveAspectRatio`); user units are image pixels.
 fn pixel_transform(
     doc: &roxmltree::Document,
     tree: &usvg::Tree,
@@ -374,9 +374,9 @@ fn pixel_transform(
     let to_user = Affine::translate((vb[0], vb[1]))
         * Affine::scale_non_uniform(1.0 / sx, 1.0 / sy)
         * Affine::translate((-tx, -ty));
-    let to_grid = Affine::scale_non_uniform(f64::from(width) / vb[2], f64::from(height) / vb[3])
-        * Affine::translate((-vb[0], -vb[1]));
-    to_grid * to_user
+    // The viewBox is the pixel grid or a page centred on it (checked by
+    // the caller), so user units are already image pixels.
+    to_user
 }
 
 #[cfg(test)]
@@ -434,6 +434,31 @@ mod tests {
         let line = &g.curves[0];
         assert!((line[0] - Point::new(1.0, 1.0)).hypot() < 1e-4, "{line:?}");
         assert!((line[line.len() - 1] - Point::new(5.0, 1.0)).hypot() < 1e-4);
+    }
+
+    #[test]
+    fn a_page_around_the_grid_keeps_user_units_as_pixels() {
+        // What `--page` writes: the page in canvas pixels, the 40×20 grid
+        // centred on it (here 10 px of margin all round).
+        let text = doc_with(
+            "<g id=\"lg\" inkscape:groupmode=\"layer\" inkscape:label=\"guidance\">\
+             <line x1=\"1\" y1=\"2\" x2=\"5\" y2=\"2\" stroke=\"black\"/></g>",
+        )
+        .replace(
+            "width=\"200mm\" height=\"100mm\" viewBox=\"0 0 40 20\"",
+            "width=\"60mm\" height=\"40mm\" viewBox=\"-10 -10 60 40\"",
+        );
+        let p = Path::new("g.svg");
+        let doc = super::super::read::parse(p, &text).unwrap();
+        super::super::read::check_grid(p, &doc, 40, 20).expect("a centred page passes");
+        let g = read(&text);
+        let line = &g.curves[0];
+        assert!((line[0] - Point::new(1.0, 2.0)).hypot() < 1e-4, "{line:?}");
+        assert!((line[line.len() - 1] - Point::new(5.0, 2.0)).hypot() < 1e-4);
+        // A page that is not centred on the grid is some other document.
+        let off = text.replace("viewBox=\"-10 -10 60 40\"", "viewBox=\"-10 -10 80 40\"");
+        let doc = super::super::read::parse(p, &off).unwrap();
+        assert!(super::super::read::check_grid(p, &doc, 40, 20).is_err());
     }
 
     #[test]

@@ -160,6 +160,29 @@ pub fn embedded_source(path: &Path, doc: &roxmltree::Document) -> Result<Option<
         })
 }
 
+/// The file a `--source link` drawing links in `<image id="source-image">`:
+/// a relative path (percent-encoded), resolved against the SVG's folder.
+/// Absolute paths and URLs with a scheme are not followed (`None`): a
+/// drawing passed around says nothing of where its maker keeps files, and
+/// a re-run reads only what sits beside it.
+pub fn linked_source(path: &Path, doc: &roxmltree::Document) -> Option<std::path::PathBuf> {
+    let img = by_id(doc, SOURCE_IMAGE_ID)?;
+    let href = img
+        .attribute((XLINK_NS, "href"))
+        .or_else(|| img.attribute("href"))?
+        .trim();
+    let scheme = href.split_once(':').is_some_and(|(s, _)| !s.contains('/'));
+    if href.is_empty() || scheme || href.starts_with('/') || href.starts_with('\\') {
+        return None;
+    }
+    let decoded = crate::percent::decode(href)?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    Some(dir.join(decoded))
+}
+
 /// The root's viewBox (x, y, width, height), or (0, 0, width, height) from
 /// plain `width`/`height` when there is no viewBox; `None` if neither reads.
 pub fn view_box(doc: &roxmltree::Document) -> Option<[f64; 4]> {
@@ -183,7 +206,9 @@ pub fn view_box(doc: &roxmltree::Document) -> Option<[f64; 4]> {
 }
 
 /// Checks that the document's viewBox is the pixel grid of a
-/// `width`×`height` image, (0, 0, width, height).
+/// `width`×`height` image, (0, 0, width, height), or a page around that
+/// grid with the grid centred on it (what fewlines writes for `--page`):
+/// either way one user unit is one image pixel.
 pub fn check_grid(path: &Path, doc: &roxmltree::Document, width: u32, height: u32) -> Result<()> {
     let Some(vb) = view_box(doc) else {
         return Err(Error::bad_input(
@@ -191,18 +216,22 @@ pub fn check_grid(path: &Path, doc: &roxmltree::Document, width: u32, height: u3
             "the SVG has no usable viewBox or width/height",
         ));
     };
-    let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * b.abs().max(1.0);
-    if same(vb[0], 0.0)
-        && same(vb[1], 0.0)
-        && same(vb[2], width.into())
-        && same(vb[3], height.into())
-    {
+    let (w, h) = (f64::from(width), f64::from(height));
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-3 * b.abs().max(1.0);
+    let grid = same(vb[0], 0.0) && same(vb[1], 0.0) && same(vb[2], w) && same(vb[3], h);
+    let page = vb[0] <= 1e-3
+        && vb[1] <= 1e-3
+        && vb[2] >= w - 1e-3
+        && vb[3] >= h - 1e-3
+        && same(vb[0] + vb[2] / 2.0, w / 2.0)
+        && same(vb[1] + vb[3] / 2.0, h / 2.0);
+    if grid || page {
         Ok(())
     } else {
         Err(Error::bad_input(
             path,
             format!(
-                "viewBox \"{} {} {} {}\" does not match the source image's pixel grid \"0 0 {width} {height}\"",
+                "viewBox \"{} {} {} {}\" is neither the source image's pixel grid \"0 0 {width} {height}\" nor a page centred on it",
                 vb[0], vb[1], vb[2], vb[3]
             ),
         ))

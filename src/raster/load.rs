@@ -226,7 +226,7 @@ mod tests {
                 assert_eq!(mime, "image/png");
                 assert_eq!(b, bytes);
             }
-            SourceImage::None => panic!("no source"),
+            other => panic!("not embedded: {other:?}"),
         }
     }
 }

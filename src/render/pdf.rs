@@ -9,13 +9,14 @@
 
 use super::page::{Placement, MM_PER_INCH};
 use super::plot::Plan;
+use super::raster::{texture_factor, PAPER_SHADE};
 use super::svg::mark_outline;
 use super::OutputOptions;
-use crate::style::Mark;
+use crate::style::{Mark, Style, Texture};
 use crate::vocabulary::Layer;
 use crate::{Drawing, Error, LineKind, PartLayers, Result, SourceImage};
 use kurbo::{BezPath, PathEl};
-use pdf_writer::types::{LineCapStyle, LineJoinStyle};
+use pdf_writer::types::{BlendMode, LineCapStyle, LineJoinStyle};
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, TextStr};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
@@ -126,12 +127,32 @@ fn coord(v: f64) -> f32 {
 }
 
 /// The layers, in SVG order ([`Layer::ALL`]; `hidden` only where there are
-/// hidden strokes).
-fn layers(drawing: &Drawing) -> Vec<Layer> {
+/// hidden strokes, `paper` only with a paper to show).
+fn layers(drawing: &Drawing, paper: bool) -> Vec<Layer> {
     let hidden = drawing.strokes.iter().any(|s| !s.visible);
     Layer::ALL
         .into_iter()
         .filter(|&l| hidden || l != Layer::Hidden)
+        .filter(|&l| paper || l != Layer::Paper)
+        .collect()
+}
+
+/// The style's paper grain as an 8-bit grey image and the opacity it is
+/// multiplied onto the paper with ([`PAPER_SHADE`] × strength), as in the
+/// SVG's paper layer; `None` without grain (or for a pen plotter).
+fn paper_grain(style: &Style, textured: bool) -> Option<(&Texture, f32)> {
+    let strength = style.spec.texture.grain_strength;
+    let grain = style
+        .grain
+        .as_deref()
+        .filter(|_| textured && strength > 0.0)?;
+    Some((grain, PAPER_SHADE * strength as f32))
+}
+
+/// The source as 8-bit CMYK, the greys in K ([`Colours::cmyk`]).
+fn rgb_to_cmyk(rgb: &[u8]) -> Vec<u8> {
+    rgb.chunks_exact(3)
+        .flat_map(|p| Colours::cmyk([p[0], p[1], p[2]]).map(|v| (v * 255.0).round() as u8))
         .collect()
 }
 
@@ -183,7 +204,15 @@ pub fn write(
         (placement.left * PT_PER_MM) as f32,
         (placement.top * PT_PER_MM) as f32,
     );
-    let layer_list = layers(drawing);
+    let style = &options.style;
+    let textured = plan.is_none();
+    let grain = paper_grain(style, textured);
+    let layer_list = layers(drawing, style.paper != [255; 3] || grain.is_some());
+    // The stroke texture's mean coverage, in every fill's opacity (as in the SVG).
+    let texture = texture_factor(
+        style.stroke_texture.as_deref().filter(|_| textured),
+        style.spec.texture.stroke_strength,
+    );
     let subs = sub_layers(drawing, parts, &layer_list, plan.is_some());
     let sub_count: usize = subs.iter().map(Vec::len).sum();
     let sub_ocg =
@@ -193,12 +222,9 @@ pub fn write(
     let mut alphas: BTreeSet<u8> = marks
         .iter()
         .flatten()
-        .map(|m| alpha_index(m.opacity))
+        .map(|m| alpha_index(m.opacity * texture))
         .collect();
     alphas.insert(255);
-    for st in &drawing.strokes {
-        alphas.insert(alpha_index(st.opacity));
-    }
 
     // The bytes of every outline (and centre line) are written in parallel;
     // the layers and state changes between them are stitched in order.
@@ -219,13 +245,20 @@ pub fn write(
                 .collect()
         })
         .collect();
+    // Centre lines of exactly the drawn strokes, each in its first mark's
+    // colour, width and opacity (as in the SVG).
     let centre_ops: Vec<Vec<u8>> = drawing
         .strokes
         .par_iter()
-        .map(|st| {
+        .zip(marks)
+        .map(|(st, ms)| {
+            let Some(m) = ms.first() else {
+                return Vec::new();
+            };
             ops(|c| {
-                c.set_parameters(Name(alpha_name(alpha_index(st.opacity)).as_bytes()));
-                c.set_line_width(st.width as f32);
+                c.set_parameters(Name(alpha_name(alpha_index(m.opacity)).as_bytes()));
+                colours.stroke(c, m.colour);
+                c.set_line_width(m.width as f32);
                 draw_path(c, &st.curve);
                 c.stroke();
             })
@@ -248,7 +281,6 @@ pub fn write(
                 raw.extend(ops(|c| {
                     c.set_line_cap(LineCapStyle::RoundCap);
                     c.set_line_join(LineJoinStyle::RoundJoin);
-                    colours.stroke(c, options.style.colour);
                 }));
             }
             for (j, &(p, _)) in subs[i].iter().enumerate() {
@@ -264,7 +296,9 @@ pub fn write(
                         }
                     }
                 } else {
-                    fills(&mut raw, drawing, marks, &fill_ops, visible, only, colours);
+                    fills(
+                        &mut raw, drawing, marks, &fill_ops, visible, only, colours, texture,
+                    );
                 }
                 raw.extend(ops(|c| {
                     c.end_marked_content();
@@ -276,6 +310,41 @@ pub fn write(
             continue;
         }
         match layer {
+            Layer::Paper => {
+                // The page in canvas units, as the SVG's paper layer.
+                let s = placement.mm_per_px;
+                let (x, y) = ((-placement.left / s) as f32, (-placement.top / s) as f32);
+                let (w, h) = (
+                    (placement.page_width / s) as f32,
+                    (placement.page_height / s) as f32,
+                );
+                raw.extend(ops(|c| {
+                    c.set_parameters(Name(alpha_name(255).as_bytes()));
+                    colours.fill(c, style.paper);
+                    c.rect(x, y, w, h);
+                    c.fill_nonzero();
+                }));
+                if grain.is_some() {
+                    let t = style.spec.texture.grain_scale as f32;
+                    raw.extend(ops(|c| {
+                        c.save_state();
+                        c.set_parameters(Name(b"grain"));
+                        let mut ty = (y / t).floor() * t;
+                        while ty < y + h {
+                            let mut tx = (x / t).floor() * t;
+                            while tx < x + w {
+                                c.save_state();
+                                c.transform([t, 0.0, 0.0, -t, tx, ty + t]);
+                                c.x_object(Name(b"grain"));
+                                c.restore_state();
+                                tx += t;
+                            }
+                            ty += t;
+                        }
+                        c.restore_state();
+                    }));
+                }
+            }
             Layer::Source if source.is_some() => {
                 let (w, h) = (drawing.width as f32, drawing.height as f32);
                 raw.extend(ops(|c| {
@@ -289,14 +358,15 @@ pub fn write(
                 let visible = *layer == Layer::Lines;
                 match plan {
                     Some(plan) if visible => raw.extend(ops(|c| pens(c, plan, colours))),
-                    _ => fills(&mut raw, drawing, marks, &fill_ops, visible, None, colours),
+                    _ => fills(
+                        &mut raw, drawing, marks, &fill_ops, visible, None, colours, texture,
+                    ),
                 }
             }
             Layer::Centerlines => {
                 raw.extend(ops(|c| {
                     c.set_line_cap(LineCapStyle::RoundCap);
                     c.set_line_join(LineJoinStyle::RoundJoin);
-                    colours.stroke(c, options.style.colour);
                 }));
                 centre_ops.iter().for_each(|o| raw.extend_from_slice(o));
             }
@@ -326,6 +396,8 @@ pub fn write(
         .enumerate()
         .map(|(i, &a)| (a, Ref::new(first_gs + i as i32)))
         .collect();
+    let grain_image_id = Ref::new(first_gs + gs_ids.len() as i32);
+    let grain_gs_id = Ref::new(first_gs + gs_ids.len() as i32 + 1);
 
     {
         let mut catalog = pdf.catalog(catalog_id);
@@ -374,6 +446,9 @@ pub fn write(
             for (a, id) in &gs_ids {
                 g.pair(Name(alpha_name(*a).as_bytes()), *id);
             }
+            if grain.is_some() {
+                g.pair(Name(b"grain"), grain_gs_id);
+            }
         }
         {
             let mut p = res.insert(Name(b"Properties")).dict();
@@ -381,8 +456,12 @@ pub fn write(
                 p.pair(Name(format!("oc{i}").as_bytes()), ocg(i));
             }
         }
+        let mut x = res.x_objects();
         if source.is_some() {
-            res.x_objects().pair(Name(b"src"), image_id);
+            x.pair(Name(b"src"), image_id);
+        }
+        if grain.is_some() {
+            x.pair(Name(b"grain"), grain_image_id);
         }
     }
     for (id, data) in content_ids.iter().zip(&streams) {
@@ -392,11 +471,34 @@ pub fn write(
         .producer(TextStr(concat!("fewlines ", env!("CARGO_PKG_VERSION"))))
         .title(TextStr(&drawing.provenance.source));
     if let Some((w, h, rgb)) = &source {
-        let data = miniz_oxide::deflate::compress_to_vec_zlib(rgb, 1);
+        // In a CMYK document the source is CMYK too (greys as K only).
+        let pixels = if options.cmyk {
+            rgb_to_cmyk(rgb)
+        } else {
+            rgb.clone()
+        };
+        let data = miniz_oxide::deflate::compress_to_vec_zlib(&pixels, 1);
         let mut img = pdf.image_xobject(image_id, &data);
         img.filter(Filter::FlateDecode);
         img.width(*w as i32).height(*h as i32).bits_per_component(8);
-        img.color_space().device_rgb();
+        if options.cmyk {
+            img.color_space().device_cmyk();
+        } else {
+            img.color_space().device_rgb();
+        }
+    }
+    if let Some((texture, shade)) = grain {
+        let data = miniz_oxide::deflate::compress_to_vec_zlib(&texture.data, 6);
+        let mut img = pdf.image_xobject(grain_image_id, &data);
+        img.filter(Filter::FlateDecode);
+        img.width(texture.width as i32)
+            .height(texture.height as i32)
+            .bits_per_component(8);
+        img.color_space().device_gray();
+        img.finish();
+        pdf.ext_graphics(grain_gs_id)
+            .blend_mode(BlendMode::Multiply)
+            .non_stroking_alpha(shade);
     }
     for (i, layer) in layer_list.iter().enumerate() {
         let mut o = pdf.indirect(ocg(i)).dict();
@@ -488,6 +590,7 @@ fn fills(
     visible: bool,
     only: Option<(&PartLayers, usize)>,
     colours: Colours,
+    texture: f64,
 ) {
     let mut last: Option<([u8; 3], u8)> = None;
     for kind in LineKind::ALL {
@@ -499,7 +602,7 @@ fn fills(
                 continue;
             }
             for (m, path) in marks[k].iter().zip(&fill_ops[k]) {
-                let a = alpha_index(m.opacity);
+                let a = alpha_index(m.opacity * texture);
                 let colour_changed = last.map(|l| l.0) != Some(m.colour);
                 let alpha_changed = last.map(|l| l.1) != Some(a);
                 if colour_changed || alpha_changed {

@@ -5,6 +5,7 @@
 
 use super::page::Placement;
 use super::plot::Plan;
+use super::raster::PAPER_SHADE;
 use crate::style::{hex, outline, resolve, Mark, Style};
 use crate::vocabulary::{self as names, Layer, NAMESPACES};
 use crate::{Drawing, LineKind, PartLayers, SourceImage, Stroke};
@@ -38,10 +39,6 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
     write(drawing, None, style, &marks, plan.as_ref(), &placement)
 }
 
-/// The mask strength below which the SVG leaves the paper grain out (it
-/// would only add bytes).
-const SVG_GRAIN_MIN: f64 = 0.1;
-
 /// Renders `drawing` with resolved `marks` (and a pen `plan` in plotter
 /// mode) on `placement`'s page; with `parts`, each part's strokes form a
 /// sub-layer of `lines`, `hidden` and `centerlines`.
@@ -71,7 +68,8 @@ pub fn write(
     }
     let _ = writeln!(
         s,
-        " version=\"1.1\" width=\"{sw}\" height=\"{sh}\" viewBox=\"0 0 {w} {h}\">"
+        " version=\"1.1\" width=\"{sw}\" height=\"{sh}\" viewBox=\"{}\">",
+        view_box(w, h, placement)
     );
     let provenance = serde_json::to_string(&drawing.provenance).unwrap_or_default();
     let _ = writeln!(
@@ -80,7 +78,13 @@ pub fn write(
         names::PROVENANCE_ID,
         escape(&provenance)
     );
-    let grain = grain_defs(&mut s, drawing, style);
+    let page = page_rect(w, h, placement);
+    let grain = grain_defs(&mut s, style, page, plan.is_none());
+    paper_layer(&mut s, style, page, grain);
+    let texture = super::raster::texture_factor(
+        style.stroke_texture.as_deref().filter(|_| plan.is_none()),
+        style.spec.texture.stroke_strength,
+    );
 
     // source: hidden and locked.
     let _ = write!(
@@ -88,12 +92,19 @@ pub fn write(
         "{} sodipodi:insensitive=\"true\" style=\"display:none\">",
         layer_start(Layer::Source)
     );
-    if let SourceImage::Encoded { mime, bytes } = &drawing.source {
-        let data = base64::engine::general_purpose::STANDARD.encode(bytes);
+    let href = match &drawing.source {
+        SourceImage::Encoded { mime, bytes } => Some(format!(
+            "data:{mime};base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(bytes)
+        )),
+        SourceImage::Linked { href } => Some(escape(href)),
+        SourceImage::None => None,
+    };
+    if let Some(href) = href {
         let _ = write!(
             s,
             "\n<image id=\"{}\" x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" \
-             preserveAspectRatio=\"none\" xlink:href=\"data:{mime};base64,{data}\"/>\n",
+             preserveAspectRatio=\"none\" xlink:href=\"{href}\"/>\n",
             names::SOURCE_IMAGE_ID
         );
     }
@@ -149,7 +160,7 @@ pub fn write(
                             s,
                             "<path id=\"{id}\" d=\"{d}\" fill=\"{}\" fill-opacity=\"{}\"",
                             hex(m.colour),
-                            num(m.opacity)
+                            num(m.opacity * texture)
                         );
                         if m.pass == 0 {
                             attributes(&mut s, st);
@@ -171,28 +182,33 @@ pub fn write(
         "{} style=\"display:none\">",
         layer_start(Layer::Centerlines)
     );
-    let colour = hex(style.colour);
-    let centre_data: Vec<String> = drawing
-        .strokes
-        .par_iter()
-        .map(|st| path_data(&st.curve))
+    // Exactly the drawn strokes (a style's omissions are left out here
+    // too), each with its first mark's colour, width and opacity.
+    let drawn: Vec<usize> = (0..drawing.strokes.len())
+        .filter(|&k| !marks[k].is_empty())
         .collect();
-    let all: Vec<usize> = (0..drawing.strokes.len()).collect();
+    let centre_data: Vec<String> = drawn
+        .par_iter()
+        .map(|&k| path_data(&drawing.strokes[k].curve))
+        .collect();
+    let centre_of = |k: usize| drawn.binary_search(&k).map(|i| &centre_data[i]);
     let label = Layer::Centerlines.label();
-    for (prefix, open, members) in part_groups(parts, label, &all) {
+    for (prefix, open, members) in part_groups(parts, label, &drawn) {
         s.push_str(open.as_deref().unwrap_or(""));
         for (name, members) in by_kind(drawing, &members) {
             let _ = writeln!(s, "<g id=\"{prefix}-{name}\" inkscape:label=\"{name}\">");
             for k in members {
-                let st = &drawing.strokes[k];
+                let (Some(m), Ok(d)) = (marks[k].first(), centre_of(k)) else {
+                    continue;
+                };
                 let _ = writeln!(
                     s,
-                    "<path id=\"{}-c\" d=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" \
+                    "<path id=\"{}-c\" d=\"{d}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" \
                      stroke-opacity=\"{}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
                     ids[k],
-                    centre_data[k],
-                    num(st.width),
-                    num(st.opacity)
+                    hex(m.colour),
+                    num(m.width),
+                    num(m.opacity)
                 );
             }
             s.push_str("</g>\n");
@@ -252,6 +268,28 @@ fn by_kind(drawing: &Drawing, members: &[usize]) -> Vec<(&'static str, Vec<usize
         .collect()
 }
 
+/// The page in user units (canvas pixels) as (x, y, width, height): the
+/// canvas's pixel grid, or on a page the whole page, the canvas lying where
+/// the PDF puts it (inside the margin, centred).
+fn page_rect(w: u32, h: u32, placement: &Placement) -> [f64; 4] {
+    if !placement.physical || (placement.left == 0.0 && placement.top == 0.0) {
+        return [0.0, 0.0, w.into(), h.into()];
+    }
+    let px = |mm: f64| mm / placement.mm_per_px;
+    [
+        px(-placement.left),
+        px(-placement.top),
+        px(placement.page_width),
+        px(placement.page_height),
+    ]
+}
+
+/// The root viewBox: [`page_rect`], so that user units stay canvas pixels
+/// and widths in mm and the margin are the same in SVG and PDF.
+fn view_box(w: u32, h: u32, placement: &Placement) -> String {
+    page_rect(w, h, placement).map(num).join(" ")
+}
+
 /// The start of a layer's `<g>`, open for more attributes.
 fn layer_start(layer: Layer) -> String {
     format!(
@@ -304,63 +342,71 @@ pub fn mark_outline(m: &Mark) -> BezPath {
     out
 }
 
-/// Cells per side of the SVG grain tile.
-const GRAIN_CELLS: usize = 32;
-
-/// Writes `<defs id="fewlines-defs">` with the paper-grain mask when the
-/// style has a grain strong enough to show; true when it did. The mask is a
-/// page-space pattern of grey squares sampled from the same grain texture
-/// the PNG uses, each keeping 1 − strength·(1 − grain) of the strokes. Plain
-/// vector squares: an embedded raster image or an `feTurbulence` filter in
-/// a mask is not drawn by every renderer (resvg without raster images,
-/// Inkscape 1.2 with filters in masks).
-fn grain_defs(s: &mut String, drawing: &Drawing, style: &Style) -> bool {
+/// Writes `<defs id="fewlines-defs">` with the paper grain when the style
+/// has one (and `textured`: not for a pen plotter); true when it did. The
+/// grain texture the PNG uses is embedded once, as a greyscale PNG tiled
+/// over the page by a pattern. The mask keeps 1 − strength · (1 − grain)
+/// of the strokes, as the PNG does: white under the tiled grain at opacity
+/// `strength`.
+fn grain_defs(s: &mut String, style: &Style, page: [f64; 4], textured: bool) -> bool {
     let strength = style.spec.texture.grain_strength;
-    let Some(grain) = style.grain.as_deref().filter(|_| strength >= SVG_GRAIN_MIN) else {
+    let Some(grain) = style
+        .grain
+        .as_deref()
+        .filter(|_| textured && strength > 0.0)
+    else {
         return false;
     };
-    let tile = style.spec.texture.grain_scale;
-    let cell = tile / GRAIN_CELLS as f64;
-    let (w, h) = (drawing.width, drawing.height);
+    let Ok(png) = super::png::encode_grey(&grain.data, grain.width, grain.height) else {
+        return false;
+    };
+    let data = base64::engine::general_purpose::STANDARD.encode(png);
+    let t = num(style.spec.texture.grain_scale);
+    let [x, y, w, h] = page.map(num);
     let _ = writeln!(
         s,
-        "<defs id=\"{defs}\">\n<pattern id=\"{mask}-tile\" patternUnits=\"userSpaceOnUse\" \
-         x=\"0\" y=\"0\" width=\"{t}\" height=\"{t}\">\n<rect width=\"{t}\" height=\"{t}\" fill=\"#ffffff\"/>",
-        t = num(tile),
+        "<defs id=\"{defs}\">\n<pattern id=\"{tile}\" patternUnits=\"userSpaceOnUse\" \
+         x=\"0\" y=\"0\" width=\"{t}\" height=\"{t}\">\n<image width=\"{t}\" height=\"{t}\" \
+         preserveAspectRatio=\"none\" xlink:href=\"data:image/png;base64,{data}\"/>\n</pattern>\n\
+         <mask id=\"{mask}\" maskUnits=\"userSpaceOnUse\" x=\"{x}\" y=\"{y}\" width=\"{w}\" height=\"{h}\">\n\
+         <rect x=\"{x}\" y=\"{y}\" width=\"{w}\" height=\"{h}\" fill=\"#ffffff\"/>\n\
+         <rect x=\"{x}\" y=\"{y}\" width=\"{w}\" height=\"{h}\" fill=\"url(#{tile})\" opacity=\"{}\"/>\n\
+         </mask>\n</defs>",
+        num(strength),
         defs = names::DEFS_ID,
-        mask = names::GRAIN_MASK_ID
-    );
-    let step = |n: u32| n as f32 / GRAIN_CELLS as f32;
-    for j in 0..GRAIN_CELLS {
-        for i in 0..GRAIN_CELLS {
-            let g = grain.sample(
-                (i as f32 + 0.5) * step(grain.width),
-                (j as f32 + 0.5) * step(grain.height),
-            );
-            let keep = 1.0 - strength * (1.0 - f64::from(g));
-            let v = (keep * 255.0).round() as u8;
-            if v == 255 {
-                continue;
-            }
-            // Squares overlap their neighbours a little so no seam shows.
-            let _ = writeln!(
-                s,
-                "<rect x=\"{}\" y=\"{}\" width=\"{c}\" height=\"{c}\" fill=\"{}\"/>",
-                num(i as f64 * cell),
-                num(j as f64 * cell),
-                hex([v; 3]),
-                c = num(cell + 0.25)
-            );
-        }
-    }
-    let _ = writeln!(
-        s,
-        "</pattern>\n<mask id=\"{mask}\" maskUnits=\"userSpaceOnUse\" x=\"0\" y=\"0\" \
-         width=\"{w}\" height=\"{h}\">\n<rect x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" \
-         fill=\"url(#{mask}-tile)\"/>\n</mask>\n</defs>",
+        tile = names::GRAIN_TILE_ID,
         mask = names::GRAIN_MASK_ID
     );
     true
+}
+
+/// The `paper` layer, for a style whose paper is not plain white: the page
+/// in the paper colour, shaded by the grain (`grain`: its tile is in the
+/// defs) multiplied in at [`PAPER_SHADE`] × strength, which is the PNG's
+/// paper · (1 − shade · strength · (1 − grain)).
+fn paper_layer(s: &mut String, style: &Style, page: [f64; 4], grain: bool) {
+    if style.paper == [255; 3] && !grain {
+        return;
+    }
+    let [x, y, w, h] = page.map(num);
+    let _ = writeln!(
+        s,
+        "{} sodipodi:insensitive=\"true\">\n<rect id=\"paper-colour\" x=\"{x}\" y=\"{y}\" \
+         width=\"{w}\" height=\"{h}\" fill=\"{}\"/>",
+        layer_start(Layer::Paper),
+        hex(style.paper)
+    );
+    if grain {
+        let shade = f64::from(PAPER_SHADE) * style.spec.texture.grain_strength;
+        let _ = writeln!(
+            s,
+            "<rect id=\"paper-grain\" x=\"{x}\" y=\"{y}\" width=\"{w}\" height=\"{h}\" \
+             fill=\"url(#{})\" opacity=\"{}\" style=\"mix-blend-mode:multiply\"/>",
+            names::GRAIN_TILE_ID,
+            num(shade)
+        );
+    }
+    s.push_str("</g>\n");
 }
 
 /// One sub-layer per pen, each holding its joined paths in drawing order.

@@ -28,13 +28,14 @@ pub struct Style {
     pub spec: StyleSpec,
     /// Stroke colour as RGB bytes.
     pub colour: [u8; 3],
-    /// Paper colour of the PNG background.
+    /// Paper colour (PNG background, SVG and PDF paper layer).
     pub paper: [u8; 3],
     /// End shape of the outlines.
     pub brush: Brush,
-    /// Texture mapped along strokes in PNG output.
+    /// Texture mapped along strokes in PNG output (SVG and PDF: its mean tone).
     pub stroke_texture: Option<Arc<Texture>>,
-    /// Paper grain in page space (PNG; the SVG gets it as a mask).
+    /// Paper grain in page space (PNG; SVG and PDF embed it for the paper
+    /// layer and, in the SVG, the mask on the lines).
     pub grain: Option<Arc<Texture>>,
 }
 

@@ -101,7 +101,9 @@ impl Default for OpacitySpec {
     }
 }
 
-/// `[texture]`: raster-only looks (PNG; the SVG gets the grain as a mask).
+/// `[texture]`: paper, grain and stroke texture. The PNG draws them all; SVG
+/// and PDF carry the paper, the grain and the stroke texture's mean tone
+/// (docs/styles.md).
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TextureSpec {
@@ -119,7 +121,7 @@ pub struct TextureSpec {
     pub grain_strength: f64,
     /// Grain tile size in canvas pixels.
     pub grain_scale: f64,
-    /// Paper colour of the PNG background.
+    /// Paper colour (PNG background; SVG and PDF paper layer).
     pub paper: String,
 }
 

@@ -35,8 +35,8 @@ pub fn check(uri: &str) -> Result<BufferUri, String> {
             shorten(uri)
         ));
     }
-    let path =
-        percent_decode(uri).ok_or_else(|| format!("`{}` is not a valid URI", shorten(uri)))?;
+    let path = crate::percent::decode(uri)
+        .ok_or_else(|| format!("`{}` is not a valid URI", shorten(uri)))?;
     if path.is_empty() || path.contains('\0') {
         return Err("an empty buffer URI".into());
     }
@@ -59,24 +59,6 @@ pub fn check(uri: &str) -> Result<BufferUri, String> {
             .filter(|p| !p.is_empty() && **p != ".")
             .collect(),
     ))
-}
-
-/// `%XX` escapes decoded (as UTF-8); `None` for a broken escape.
-fn percent_decode(uri: &str) -> Option<String> {
-    let b = uri.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'%' {
-            let hex = std::str::from_utf8(b.get(i + 1..i + 3)?).ok()?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            out.push(b[i]);
-            i += 1;
-        }
-    }
-    String::from_utf8(out).ok()
 }
 
 /// At most 80 characters of `uri`, for a one-line message.
