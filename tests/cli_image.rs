@@ -247,6 +247,12 @@ fn several_inputs_run_as_a_batch_into_a_directory() {
         s(&dir.path().join("debug")),
     ]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let err = String::from_utf8_lossy(&r.stderr);
+    let last = err.trim().lines().last().unwrap_or("");
+    assert!(
+        last.starts_with("fewlines: 2 drawn, 0 failed, ") && last.ends_with(" s"),
+        "one summary line: {err}"
+    );
     for name in ["disk.svg", "text.svg"] {
         let svg = std::fs::read_to_string(dir.path().join("drawings").join(name)).unwrap();
         assert!(svg.contains("inkscape:label=\"lines\""));
@@ -275,6 +281,14 @@ fn several_inputs_run_as_a_batch_into_a_directory() {
         &out2,
     ]);
     assert_eq!(r.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&r.stderr);
+    let lines: Vec<&str> = err.trim().lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(lines[0].contains("empty.png"), "{err}");
+    assert!(
+        lines[1].starts_with("fewlines: 1 drawn, 1 failed, "),
+        "{err}"
+    );
     assert!(dir.path().join("second/disk.svg").exists());
     assert!(!dir.path().join("second/empty.svg").exists());
 }

@@ -187,8 +187,25 @@ fn images_and_files_outside_the_svg_are_never_opened() {
         1,
     );
     let (out, run) = guide(&st, "redirected.svg", &redirected, &[]);
-    refused(&out, &run, "redirected.svg", "no embedded source");
+    refused(&out, &run, "redirected.svg", "no source image");
     assert!(!stderr(&run).contains(MARKER));
+    // A relative link (what `--source link` writes) is followed, but only
+    // to a regular file, which must decode as an image; nothing of it is
+    // echoed.
+    let mut links = vec![("secret.txt", "not an image")];
+    if st.fifo.is_some() {
+        links.push(("pipe.png", "not a readable regular file"));
+    }
+    for (href, cause) in links {
+        let linked = fixture().replacen(
+            "xlink:href=\"data:image/png;base64,",
+            &format!("xlink:href=\"{href}\" data-old=\""),
+            1,
+        );
+        let (out, run) = guide(&st, "linked.svg", &linked, &[]);
+        refused(&out, &run, "linked.svg", cause);
+        assert!(!stderr(&run).contains(MARKER));
+    }
 }
 
 #[test]
@@ -221,7 +238,7 @@ fn broken_input_is_one_line_exit_2_and_nothing_written() {
     let img_end = img + text[img..].find("/>").unwrap() + 2;
     let sourceless = format!("{}{}", &text[..img], &text[img_end..]);
     let (out, run) = guide(&st, "sourceless.svg", &sourceless, &[]);
-    refused(&out, &run, "sourceless.svg", "no embedded source");
+    refused(&out, &run, "sourceless.svg", "no source image");
 
     let mesh = text.replacen(
         "input_kind&quot;:&quot;image",

@@ -3,6 +3,7 @@
 
 use super::output::OutputArgs;
 use super::pipeline_args::PipelineArgs;
+use super::source::SourceMode;
 use super::UsageError;
 use anyhow::Result;
 use clap::Args;
@@ -20,7 +21,7 @@ pub struct ImageArgs {
     /// Input images (PNG, JPEG, WebP, TIFF, GIF).
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
-    /// Output file (.svg or .png), or a directory ending in '/' for a batch.
+    /// Output file (.svg, .pdf or .png), or a directory ending in '/' for a batch.
     #[arg(short, long)]
     pub output: PathBuf,
     /// Format of batch outputs written into a directory.
@@ -40,6 +41,11 @@ pub struct ImageArgs {
     /// scale, ridges, clusters) as PNGs into this directory.
     #[arg(long, value_name = "DIR")]
     pub debug_dir: Option<PathBuf>,
+    /// The input in the hidden `source` layer: embedded, linked by a path
+    /// relative to the SVG, or left out (smaller files, nothing of the
+    /// photograph inside).
+    #[arg(long, value_enum, default_value_t = SourceMode::Embed, value_name = "MODE")]
+    pub source: SourceMode,
 }
 
 /// Runs `fewlines image`.
@@ -53,6 +59,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
         args: &args.out,
         settings: &settings,
         options: &writing,
+        source: args.source,
     };
     let batch = args.inputs.len() > 1 || is_dir_target(&args.output);
     if !batch {
@@ -92,6 +99,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
     for (_, out) in &jobs {
         refuse_overwriting_inputs(&args.inputs, out)?;
     }
+    let started = std::time::Instant::now();
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(jobs.len() as u64);
         bar.set_style(
@@ -120,22 +128,24 @@ pub fn run(args: &ImageArgs) -> Result<()> {
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    if failures.is_empty() {
-        return Ok(());
-    }
-    for (_, line) in &failures[..failures.len() - 1] {
+    // Each failure on its own line, then one summary line.
+    for (_, line) in &failures {
         eprintln!("fewlines: {line}");
     }
-    let (code, last) = failures.last().cloned().unwrap_or_default();
     let summary = format!(
-        "{last} ({} of {} inputs failed)",
+        "{} drawn, {} failed, {:.1} s",
+        jobs.len() - failures.len(),
         failures.len(),
-        jobs.len()
+        started.elapsed().as_secs_f64()
     );
-    if code == 2 {
-        Err(UsageError(summary).into())
-    } else {
+    if failures.is_empty() {
+        eprintln!("fewlines: {summary}");
+        Ok(())
+    } else if failures.iter().any(|f| f.0 == 1) {
+        // A fault while working (exit 1) outweighs bad input (exit 2).
         Err(anyhow::anyhow!(summary))
+    } else {
+        Err(UsageError(summary).into())
     }
 }
 
@@ -145,6 +155,7 @@ struct Out<'a> {
     args: &'a OutputArgs,
     settings: &'a OutputSettings,
     options: &'a OutputOptions,
+    source: SourceMode,
 }
 
 /// Draws one input through the staged pipeline, guided by the curves of
@@ -180,8 +191,9 @@ fn draw_one(
         }
     }
     if let Some(g) = guide {
-        drawing.provenance.parameters["guide"] = g.display().to_string().into();
+        drawing.provenance.parameters["guide"] = fewlines::drawing::recorded_name(g).into();
     }
+    out.source.apply(&mut drawing, input, output, true)?;
     drawing.provenance.output = Some(out.settings.clone());
     // An SVG carries the guides in its guidance layer, so that `fewlines
     // guide` on it re-runs with them.

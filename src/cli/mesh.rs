@@ -15,9 +15,13 @@ pub struct MeshArgs {
     /// The mesh to draw: OBJ, STL (binary or ASCII), PLY or glTF/GLB,
     /// recognised by content.
     pub input: PathBuf,
-    /// Output file: .svg (layered) or .png.
+    /// Output file: .svg (layered), .pdf (layered, print-ready) or .png.
     #[arg(short, long)]
     pub output: PathBuf,
+    /// The shaded render in the hidden `source` layer: embedded or left
+    /// out (`link` needs an image file, which a mesh has not).
+    #[arg(long, value_enum, default_value_t = super::source::SourceMode::Embed, value_name = "MODE")]
+    pub source: super::source::SourceMode,
     /// Eye direction AZ,EL in degrees: eye = c + d·(cos EL·sin AZ, sin EL,
     /// cos EL·cos AZ); AZ = 0 looks down −Z, EL is clamped to ±89.9.
     #[arg(long, value_name = "AZ,EL", value_parser = parse_pair, allow_hyphen_values = true)]
@@ -238,6 +242,8 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
         };
     }
     result.drawing.provenance.output = Some(settings);
+    args.source
+        .apply(&mut result.drawing, &args.input, &args.output, false)?;
     for w in &result.warnings {
         eprintln!("warning: {}: {w}", args.input.display());
     }

@@ -18,6 +18,7 @@ pub mod image;
 pub mod mesh;
 pub mod output;
 pub mod pipeline_args;
+pub mod source;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;

@@ -112,22 +112,38 @@ impl<'a> Edited<'a> {
         let limits = options.limits();
         let loaded = match self.source {
             Some(src) => load::load_image(src, &limits)?,
-            None => {
-                let bytes = read::embedded_source(path, &self.doc)?.ok_or_else(|| {
-                    Error::bad_input(
-                        path,
-                        "no embedded source image (<image id=\"source-image\"> with a data: URL); pass --source IMAGE",
-                    )
-                })?;
-                let label = format!("{} (embedded source)", path.display());
-                load::decode_image(Path::new(&label), bytes, &limits)?
-            }
+            None => match read::embedded_source(path, &self.doc)? {
+                Some(bytes) => {
+                    let label = format!("{} (embedded source)", path.display());
+                    load::decode_image(Path::new(&label), bytes, &limits)?
+                }
+                None => {
+                    let linked = read::linked_source(path, &self.doc).ok_or_else(|| {
+                        Error::bad_input(
+                            path,
+                            "no source image (neither embedded nor linked by a relative path in <image id=\"source-image\">); pass --source IMAGE",
+                        )
+                    })?;
+                    // Only a regular file: a FIFO or device would block or never end.
+                    if !std::fs::metadata(&linked).is_ok_and(|m| m.is_file()) {
+                        return Err(Error::bad_input(
+                            path,
+                            format!(
+                                "the linked source {} is not a readable regular file; pass --source IMAGE",
+                                linked.display()
+                            ),
+                        ));
+                    }
+                    load::load_image(&linked, &limits)
+                        .map_err(|e| Error::bad_input(path, format!("the linked source: {e}")))?
+                }
+            },
         };
         let (w, h) = (loaded.image.width(), loaded.image.height());
         read::check_grid(path, &self.doc, w, h)?;
         let guidance = curves::read_guidance(path, &self.doc, w, h)?;
         let name = match (self.source, &self.provenance) {
-            (Some(src), _) => src.display().to_string(),
+            (Some(src), _) => crate::drawing::recorded_name(src),
             (None, Some(p)) => p.source.clone(),
             (None, None) => String::new(),
         };

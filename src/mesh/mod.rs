@@ -289,7 +289,7 @@ pub fn analyse_with_camera(
 pub fn draw_mesh(path: &Path, opts: &MeshOptions) -> Result<MeshResult> {
     opts.validate()?;
     let (mesh, report) = input::load_file(path, opts.parts)?;
-    draw_trimesh(&mesh, report, &path.display().to_string(), opts)
+    draw_trimesh(&mesh, report, &crate::drawing::recorded_name(path), opts)
 }
 
 /// Draws a mesh file held in memory (any format, by content); `name` names

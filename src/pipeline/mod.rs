@@ -143,7 +143,7 @@ impl ImagePipeline {
         let loaded = load::load_image(path, &options.limits())?;
         Ok(ImagePipeline::from_loaded(
             loaded,
-            &path.display().to_string(),
+            &crate::drawing::recorded_name(path),
             options,
         ))
     }
