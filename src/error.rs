@@ -73,6 +73,18 @@ impl Error {
         }
     }
 
+    /// A failure to read the file `path`, in plain words (`no such file`,
+    /// `permission denied`, `is a directory`), as bad input.
+    pub fn unreadable(path: impl Into<PathBuf>, e: &std::io::Error) -> Self {
+        let cause = match e.kind() {
+            std::io::ErrorKind::NotFound => "no such file".to_string(),
+            std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+            _ if e.raw_os_error() == Some(21) => "is a directory".to_string(),
+            _ => e.to_string(),
+        };
+        Error::bad_input(path, cause)
+    }
+
     /// True when the user's input or parameters are to blame (exit code 2).
     pub fn is_bad_input(&self) -> bool {
         matches!(

@@ -62,6 +62,24 @@ pub fn run(args: &ImageArgs) -> Result<()> {
         source: args.source,
     };
     let batch = args.inputs.len() > 1 || is_dir_target(&args.output);
+    let format = if batch {
+        Some(match args.format.as_str() {
+            "pdf" => Format::Pdf,
+            "png" => Format::Png,
+            _ => Format::Svg,
+        })
+    } else {
+        Format::from_path(&args.output).ok()
+    };
+    for w in format.map(|f| args.out.inapplicable(f)).unwrap_or_default() {
+        eprintln!("fewlines: warning: {}: {w}", args.output.display());
+    }
+    if args.source == SourceMode::Link && format.is_some_and(|f| f != Format::Svg) {
+        eprintln!(
+            "fewlines: warning: {}: --source link applies to SVG; the PDF and PNG leave the source out",
+            args.output.display()
+        );
+    }
     if !batch {
         Format::from_path(&args.output)?;
         refuse_overwriting_inputs(&args.inputs, &args.output)?;

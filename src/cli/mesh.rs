@@ -241,11 +241,16 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
             _ => PhysicalSize::Scale(s),
         };
     }
+    if let Ok(format) = fewlines::render::Format::from_path(&args.output) {
+        for w in args.out.inapplicable(format) {
+            eprintln!("fewlines: warning: {}: {w}", args.output.display());
+        }
+    }
     result.drawing.provenance.output = Some(settings);
     args.source
         .apply(&mut result.drawing, &args.input, &args.output, false)?;
     for w in &result.warnings {
-        eprintln!("warning: {}: {w}", args.input.display());
+        eprintln!("fewlines: warning: {}: {w}", args.input.display());
     }
     if args.stats {
         eprintln!(

@@ -36,14 +36,36 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Draw photographs: likelihood-function lines (image paper).
+    #[command(after_help = IMAGE_EXAMPLES)]
     Image(image::ImageArgs),
-    /// Draw a triangle mesh (OBJ): suggestive feature lines (mesh paper).
+    /// Draw a triangle mesh (OBJ, STL, PLY, glTF): suggestive feature lines (mesh paper).
+    #[command(after_help = MESH_EXAMPLES)]
     Mesh(mesh::MeshArgs),
     /// List the built-in styles with a one-line description each.
     Styles,
     /// Re-run an edited drawing with the curves drawn in its guidance layer (image paper §6).
+    #[command(after_help = GUIDE_EXAMPLES)]
     Guide(guide::GuideArgs),
 }
+
+const IMAGE_EXAMPLES: &str = "Examples:
+  fewlines image photo.jpg -o photo.svg                        layered SVG for Inkscape or Illustrator
+  fewlines image photo.jpg -o photo.pdf --style sumi --page A4  print-ready PDF, centred in a 10 mm margin
+  fewlines image photo.jpg -o photo.png --style pastel --scale 2
+  fewlines image photo.jpg -o sparse.svg --ridge-high 0.25      fewer, stronger lines
+  fewlines image *.jpg -o drawings/ --format pdf               a batch into a folder
+  fewlines image photo.jpg -o small.svg --source none          leave the photograph out of the file";
+
+const MESH_EXAMPLES: &str = "Examples:
+  fewlines mesh bunny.obj -o bunny.svg
+  fewlines mesh part.stl -o part.pdf --style technical --hidden --page A4
+  fewlines mesh bunny.obj -o bunny.png --view 30,20 --size 800x800 --stats
+  fewlines mesh part.stl -o half.pdf --model-scale 1:2 --ortho";
+
+const GUIDE_EXAMPLES: &str = "Examples:
+  fewlines guide edited.svg -o redrawn.svg                     re-run with the guides drawn in Inkscape
+  fewlines guide edited.svg --in-place --watch                 redraw on every save (keeps edited.svg.bak)
+  fewlines guide traced.svg -o out.svg --source photo.jpg      an SVG fewlines did not write";
 
 /// Parses the arguments, runs the command and returns the exit code:
 /// 0 on success, 1 on a failure while working, 2 on bad usage or input.
@@ -54,9 +76,18 @@ pub fn main() -> ExitCode {
         .and_then(|m| Cli::from_arg_matches(&m));
     let cli = match parsed {
         Ok(cli) => cli,
+        Err(e) if e.use_stderr() => {
+            // A usage error: one line, the same prefix as every other message.
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("bad usage");
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("fewlines: {first} (see --help)");
+            return ExitCode::from(2);
+        }
         Err(e) => {
+            // --help and --version.
             let _ = e.print();
-            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+            return ExitCode::SUCCESS;
         }
     };
     let result = match &cli.command {
@@ -112,4 +143,25 @@ pub fn one_line(e: &anyhow::Error) -> String {
         .collect::<Vec<_>>()
         .join(": ");
     text.replace('\n', " ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_help_example_parses() {
+        let mut count = 0;
+        for examples in [IMAGE_EXAMPLES, MESH_EXAMPLES, GUIDE_EXAMPLES] {
+            for line in examples.lines().filter(|l| l.starts_with("  fewlines")) {
+                // The command, then two or more spaces before its comment.
+                let command = line.trim().split("   ").next().unwrap_or("");
+                let args: Vec<&str> = command.split_whitespace().collect();
+                let parsed = Cli::try_parse_from(&args);
+                assert!(parsed.is_ok(), "{command}: {:?}", parsed.err());
+                count += 1;
+            }
+        }
+        assert!(count >= 10, "{count} examples");
+    }
 }

@@ -2,7 +2,7 @@
 //! physical size, colour model, plotter mode and raster resolution.
 
 use anyhow::Result;
-use fewlines::render::{OutputOptions, OutputSettings, WriteReport};
+use fewlines::render::{Format, OutputOptions, OutputSettings, WriteReport};
 use std::path::Path;
 
 /// How the drawing is written (flattened into the drawing commands). Each
@@ -20,10 +20,10 @@ pub struct OutputArgs {
     pub page: Option<String>,
     /// Physical width of the drawing (e.g. 120mm, 12cm, 4.5in); the height
     /// follows the canvas's aspect.
-    #[arg(long, value_name = "LENGTH")]
+    #[arg(long, value_name = "LENGTH", allow_hyphen_values = true)]
     pub width: Option<String>,
     /// Margin in mm around a drawing fitted on --page.
-    #[arg(long, value_name = "MM")]
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
     pub margin: Option<f64>,
     /// PDF colours in CMYK, black and greys as K only.
     #[arg(long)]
@@ -66,6 +66,30 @@ impl OutputArgs {
             o.dpi = self.dpi;
         }
         o
+    }
+
+    /// What the command line asked for that `format` does not use, one
+    /// sentence each (the caller prints them as warnings).
+    pub fn inapplicable(&self, format: Format) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut unused = |given: bool, option: &str, applies: &str| {
+            if given {
+                out.push(format!("{option} applies to {applies} only; ignored"));
+            }
+        };
+        unused(self.cmyk && format != Format::Pdf, "--cmyk", "PDF");
+        unused(
+            self.scale.is_some() && format != Format::Png,
+            "--scale",
+            "PNG",
+        );
+        unused(self.dpi.is_some() && format != Format::Png, "--dpi", "PNG");
+        unused(
+            self.margin.is_some() && self.page.is_none(),
+            "--margin",
+            "a drawing on --page",
+        );
+        out
     }
 
     /// The settings these arguments ask for over the defaults.

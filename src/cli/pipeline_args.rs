@@ -13,35 +13,41 @@ use fewlines::raster::ImageOptions;
 /// The image pipeline's options (defaults: `fewlines::raster::ImageOptions`).
 #[derive(Args, Debug, Clone, Default)]
 pub struct PipelineArgs {
-    /// h_d: radius in pixels of the small kernel (§4.3).
+    /// Radius in pixels of the small line-fitting kernel: the finest detail
+    /// seen (paper: h_d, §4.3).
     #[arg(long, value_name = "PX")]
     pub small_kernel: Option<f32>,
-    /// h_b: radius in pixels of the large kernel (§4.3); also the
-    /// gap-bridging radius.
+    /// Radius in pixels of the large kernel, which judges blur and feature
+    /// size; also how far gaps are bridged (paper: h_b, §4.3).
     #[arg(long, value_name = "PX")]
     pub large_kernel: Option<f32>,
-    /// T_h: likelihood a ridge pixel needs to seed a stroke (§4.2.1).
+    /// Level of detail: the least salience a stroke needs; lower gives a
+    /// denser drawing, higher a sparser one (paper: T_h; with --linking
+    /// paper the likelihood a ridge pixel needs to seed a cluster, §4.2.1).
     #[arg(long, value_name = "T_H")]
     pub ridge_high: Option<f32>,
-    /// T_l: tracing stops at ridge pixels at or below this likelihood
-    /// (§4.2.1).
+    /// Ridge pixels at or below this likelihood are never linked into
+    /// strokes (paper: T_l, §4.2.1).
     #[arg(long, value_name = "T_L")]
     pub ridge_low: Option<f32>,
-    /// T_c: strokes shorter than this many pixels are removed (§8).
+    /// Strokes shorter than this many pixels are removed (paper: T_c, §8).
     #[arg(long, value_name = "PX")]
     pub min_length: Option<f32>,
-    /// f_l,f_h: feature-scale thresholds; below f_l a stroke is omitted, at
-    /// f_h it gets the maximum width (§5.2).
+    /// Small-detail thresholds on feature scale: strokes of finer features
+    /// than the first are left out, from the second on they get the widest
+    /// line (paper: f_l,f_h, §5.2).
     #[arg(long, value_name = "F_L,F_H", value_parser = pair)]
     pub detail: Option<(f32, f32)>,
-    /// b_l,b_h: blurriness thresholds; below b_l a stroke is opaque, at b_h
-    /// transparent (§5.3).
+    /// Blur thresholds: sharper than the first, a stroke is opaque; as blurry
+    /// as the second, transparent (paper: b_l,b_h, §5.3).
     #[arg(long, value_name = "B_L,B_H", value_parser = pair)]
     pub focus: Option<(f32, f32)>,
-    /// Stroke width in pixels at f_l and at f_h.
+    /// Stroke width in pixels for the finest and the coarsest features
+    /// (at f_l and f_h).
     #[arg(long, value_name = "MIN,MAX", value_parser = pair)]
     pub line_width: Option<(f32, f32)>,
-    /// Draw strokes below f_l at the minimum width instead of omitting them (§5.2).
+    /// Draw the finest details at the narrowest width instead of leaving
+    /// them out (paper: below f_l, §5.2).
     #[arg(long)]
     pub keep_details: bool,
     /// How ridge pixels become strokes: contour (chains that each follow one
@@ -62,8 +68,8 @@ pub struct PipelineArgs {
     /// included; an error if none works) or cpu [default: auto].
     #[arg(long, value_name = "auto|gpu|cpu")]
     pub backend: Option<Backend>,
-    /// Radius in pixels of the guidance weights around each guidance curve
-    /// (§6, eqs. (12)–(13)).
+    /// How far, in pixels, a guidance curve bends the lines around it
+    /// (paper: §6, eqs. (12)–(13)).
     #[arg(long, value_name = "PX")]
     pub guide_radius: Option<f32>,
 }

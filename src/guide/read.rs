@@ -15,7 +15,7 @@ pub const MAX_NODES: u32 = 20_000_000;
 /// Reads `path` as UTF-8 text, refusing files over [`MAX_FILE_BYTES`].
 pub fn read_text(path: &Path) -> Result<String> {
     let bad = |cause: String| Error::bad_input(path, cause);
-    let meta = std::fs::metadata(path).map_err(|e| bad(io_cause(&e)))?;
+    let meta = std::fs::metadata(path).map_err(|e| Error::unreadable(path, &e))?;
     if meta.is_dir() {
         return Err(bad("is a directory".into()));
     }
@@ -25,16 +25,8 @@ pub fn read_text(path: &Path) -> Result<String> {
             meta.len()
         )));
     }
-    let bytes = std::fs::read(path).map_err(|e| bad(io_cause(&e)))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::unreadable(path, &e))?;
     String::from_utf8(bytes).map_err(|_| bad("not UTF-8 text (is it an SVG?)".into()))
-}
-
-fn io_cause(e: &std::io::Error) -> String {
-    match e.kind() {
-        std::io::ErrorKind::NotFound => "no such file".into(),
-        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
-        _ => e.to_string(),
-    }
 }
 
 /// Parses `text` as XML with an `<svg>` root. A DOCTYPE is allowed, but an

@@ -28,7 +28,7 @@ pub struct LoadedImage {
 /// Reads and decodes `path`, refusing anything over `limits`. Every failure is
 /// an [`Error::BadInput`] naming the file and the cause.
 pub fn load_image(path: &Path, limits: &ImageLimits) -> Result<LoadedImage> {
-    let bytes = std::fs::read(path).map_err(|e| Error::bad_input(path, io_cause(&e)))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::unreadable(path, &e))?;
     decode_image(path, bytes, limits)
 }
 
@@ -132,15 +132,6 @@ fn is_cmyk_jpeg(bytes: &[u8]) -> bool {
         i += 2 + len;
     }
     false
-}
-
-fn io_cause(e: &std::io::Error) -> String {
-    match e.kind() {
-        std::io::ErrorKind::NotFound => "no such file".into(),
-        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
-        _ if e.raw_os_error() == Some(21) => "is a directory".into(),
-        _ => e.to_string(),
-    }
 }
 
 /// Luminance in [0, 1] of every pixel, row-major: Rec. 709 weights on the

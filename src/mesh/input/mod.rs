@@ -18,7 +18,7 @@ use std::path::Path;
 /// Reads and validates the mesh file at `path`, in whatever format its
 /// content is; with `split_parts` its parts are kept ([`TriMesh::parts`]).
 pub fn load_file(path: &Path, split_parts: bool) -> Result<(TriMesh, LoadReport)> {
-    let meta = std::fs::metadata(path).map_err(|e| Error::bad_input(path, e))?;
+    let meta = std::fs::metadata(path).map_err(|e| Error::unreadable(path, &e))?;
     if meta.is_dir() {
         return Err(Error::bad_input(path, "is a directory, not a mesh file"));
     }
@@ -28,7 +28,7 @@ pub fn load_file(path: &Path, split_parts: bool) -> Result<(TriMesh, LoadReport)
             format!("file of {} bytes is over the 1 GiB limit", meta.len()),
         ));
     }
-    let bytes = std::fs::read(path).map_err(|e| Error::bad_input(path, e))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::unreadable(path, &e))?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
@@ -45,6 +45,14 @@ pub fn load_bytes(
     split_parts: bool,
     dir: Option<&Path>,
 ) -> Result<(TriMesh, LoadReport)> {
+    if let Some(kind) = sniff::image_kind(bytes) {
+        return Err(Error::bad_input(
+            path,
+            format!(
+                "a {kind} image, not a mesh (fewlines mesh reads OBJ, STL, PLY and glTF/GLB; draw photographs with fewlines image)"
+            ),
+        ));
+    }
     let named = Format::from_extension(path);
     let format = detect_or_guess(bytes, named);
     let (mesh, mut report) = match format {

@@ -109,6 +109,31 @@ pub fn detect(bytes: &[u8]) -> Option<Format> {
     None
 }
 
+/// The kind of raster image `bytes` hold by their signature (PNG, JPEG,
+/// GIF, WebP, TIFF, BMP), if they hold one: a photograph given to `mesh`.
+pub fn image_kind(bytes: &[u8]) -> Option<&'static str> {
+    const SIGNATURES: [(&[u8], &str); 7] = [
+        (b"\x89PNG\r\n\x1a\n", "PNG"),
+        (b"\xff\xd8\xff", "JPEG"),
+        (b"GIF87a", "GIF"),
+        (b"GIF89a", "GIF"),
+        (b"II*\0", "TIFF"),
+        (b"MM\0*", "TIFF"),
+        (b"BM", "BMP"),
+    ];
+    if bytes.len() >= 12 && bytes.starts_with(b"RIFF") && &bytes[8..12] == b"WEBP" {
+        return Some("WebP");
+    }
+    SIGNATURES
+        .iter()
+        .find(|(magic, _)| bytes.starts_with(magic))
+        .map(|(_, kind)| *kind)
+        // "BM" also begins some text; a BMP has its size and header too.
+        .filter(|kind| {
+            *kind != "BMP" || bytes.len() >= 26 && bytes[14] >= 12 && bytes[15..18] == [0, 0, 0]
+        })
+}
+
 /// Whether the first line that is neither blank nor a `#` comment begins
 /// with an OBJ statement.
 fn starts_like_obj(head: &[u8]) -> bool {
@@ -152,6 +177,15 @@ mod tests {
             Some(Format::Glb)
         );
         assert!(Format::StlAscii.same_family(Format::StlBinary));
+        assert_eq!(image_kind(b"\x89PNG\r\n\x1a\n\0\0"), Some("PNG"));
+        assert_eq!(image_kind(b"\xff\xd8\xff\xe0"), Some("JPEG"));
+        assert_eq!(image_kind(b"RIFF\0\0\0\0WEBPVP8 "), Some("WebP"));
+        assert_eq!(
+            image_kind(b"BMW car body\nv 0 0 0\n"),
+            None,
+            "text is no BMP"
+        );
+        assert_eq!(image_kind(b"v 0 0 0\n"), None);
         assert!(!Format::Ply.same_family(Format::Obj));
     }
 }
