@@ -67,6 +67,7 @@ fn synthetic(n: usize) -> Drawing {
             parameters: serde_json::Value::Null,
             output: None,
             seed: 0,
+            deleted: Vec::new(),
         },
         guides: Vec::new(),
     }

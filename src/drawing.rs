@@ -115,6 +115,31 @@ pub struct Provenance {
     /// The random seed (mesh chaining); 0 where nothing is random.
     #[serde(default)]
     pub seed: u64,
+    /// Strokes the user deleted from the drawing, which re-runs leave out
+    /// (`fewlines guide`; see [`crate::guide::edits`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub deleted: Vec<DeletedStroke>,
+}
+
+/// A stroke the user deleted: enough to know it again on a re-run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeletedStroke {
+    /// Its line kind's name.
+    pub kind: String,
+    /// False for a hidden line.
+    pub visible: bool,
+    /// Its centre line, sampled, in canvas pixels.
+    pub centre: Vec<[f32; 2]>,
+}
+
+impl DeletedStroke {
+    /// The centre line's samples as points.
+    pub fn points(&self) -> Vec<kurbo::Point> {
+        self.centre
+            .iter()
+            .map(|p| kurbo::Point::new(f64::from(p[0]), f64::from(p[1])))
+            .collect()
+    }
 }
 
 /// The background the `source` layer shows for tracing and re-runs.

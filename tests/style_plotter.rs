@@ -38,6 +38,7 @@ fn drawing(strokes: Vec<Stroke>) -> Drawing {
             parameters: serde_json::Value::Null,
             output: None,
             seed: 0,
+            deleted: Vec::new(),
         },
         guides: Vec::new(),
     }

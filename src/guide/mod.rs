@@ -16,6 +16,7 @@
 //! nothing ([`curves::sealed_options`]).
 
 pub mod curves;
+pub mod edits;
 pub mod read;
 pub mod splice;
 
@@ -154,9 +155,7 @@ impl<'a> Edited<'a> {
         warnings.extend(pipeline.backend_report().warning());
         drawing.provenance.seed = self.provenance.as_ref().map_or(0, |p| p.seed);
         drawing.provenance.output = Some(output.clone());
-        let (bytes, _) = render::encode(&drawing, Format::Svg, &writing)?;
-        let fresh = String::from_utf8(bytes)
-            .map_err(|e| Error::Internal(format!("the new SVG is not UTF-8: {e}")))?;
+        let fresh = self.with_user_edits(&mut drawing, output, &writing)?;
         let svg = splice::splice(self.text, &self.doc, &fresh, self.source.is_some())?;
         Ok(Rerun {
             svg,
@@ -164,6 +163,68 @@ impl<'a> Edited<'a> {
             warnings,
         })
     }
+}
+
+impl Edited<'_> {
+    /// The SVG of `drawing` with the user's edits to the old lines carried
+    /// over ([`edits`]): deleted strokes left out (and recorded in the
+    /// provenance), repainted ones repainted.
+    fn with_user_edits(
+        &self,
+        drawing: &mut Drawing,
+        output: &OutputSettings,
+        writing: &OutputOptions,
+    ) -> Result<String> {
+        let stored = self
+            .provenance
+            .as_ref()
+            .map_or(&[][..], |p| p.deleted.as_slice());
+        let first = edits::Edits::read(&self.doc, stored, None);
+        let ids = render::svg::stroke_ids(drawing);
+        drawing.provenance.deleted = first.remove_deleted(drawing, &ids);
+        let encode = |d: &Drawing| -> Result<String> {
+            let (bytes, _) = render::encode(d, Format::Svg, writing)?;
+            String::from_utf8(bytes)
+                .map_err(|e| Error::Internal(format!("the new SVG is not UTF-8: {e}")))
+        };
+        let mut fresh = encode(drawing)?;
+        // A changed fill is told from the style's own only under the style
+        // the drawing was made with.
+        let same_style = self.stored_output().style == output.style;
+        let fills = same_style.then(|| kind_fills(&fresh)).flatten();
+        let fill_of = |id: &str| {
+            let fills = fills.as_ref()?;
+            let (kind, _) = id.rsplit_once('-')?;
+            fills.get(kind).cloned()
+        };
+        let repaints = if same_style {
+            edits::Edits::read(&self.doc, stored, Some(&fill_of))
+        } else {
+            first
+        };
+        let ids = render::svg::stroke_ids(drawing);
+        for (id, attrs) in repaints.matches(&drawing.strokes, &ids) {
+            fresh = edits::repaint(&fresh, &id, &attrs);
+        }
+        Ok(fresh)
+    }
+}
+
+/// The fill of each line kind's first path in fewlines' own `svg`, by the
+/// id's kind part (`image`, `silhouette-hidden`).
+fn kind_fills(svg: &str) -> Option<std::collections::HashMap<String, String>> {
+    let doc = roxmltree::Document::parse(svg).ok()?;
+    let mut out = std::collections::HashMap::new();
+    for n in doc.descendants().filter(|n| n.has_tag_name("path")) {
+        let (Some(id), Some(fill)) = (n.attribute("id"), n.attribute("fill")) else {
+            continue;
+        };
+        if let Some((kind, _)) = id.rsplit_once('-') {
+            out.entry(kind.to_string())
+                .or_insert_with(|| fill.to_string());
+        }
+    }
+    Some(out)
 }
 
 /// The guidance curves drawn in the SVG `guide`, whose viewBox must be the

@@ -443,6 +443,7 @@ pub fn render(
         parameters,
         output: None,
         seed: opts.seed,
+        deleted: Vec::new(),
     };
     let parts = opts.parts.then(|| PartLayers {
         names: if mesh.parts.is_empty() {

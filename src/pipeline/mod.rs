@@ -225,6 +225,7 @@ impl ImagePipeline {
                 parameters,
                 output: None,
                 seed: 0,
+                deleted: Vec::new(),
             },
             guides: Vec::new(),
         }

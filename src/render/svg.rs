@@ -438,7 +438,7 @@ fn pen_layers(s: &mut String, plan: &Plan, ids: &[String], placement: &Placement
 
 /// Stable ids: the kind's name and the stroke's number within its kind and
 /// visibility, e.g. `image-0007` or `silhouette-hidden-0002`.
-fn stroke_ids(drawing: &Drawing) -> Vec<String> {
+pub fn stroke_ids(drawing: &Drawing) -> Vec<String> {
     let mut counters = std::collections::HashMap::new();
     drawing
         .strokes
@@ -608,6 +608,7 @@ mod tests {
                 parameters: serde_json::json!({"x": 1}),
                 output: None,
                 seed: 0,
+                deleted: Vec::new(),
             },
             guides: Vec::new(),
         }

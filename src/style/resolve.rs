@@ -248,6 +248,7 @@ mod tests {
                 parameters: serde_json::Value::Null,
                 output: None,
                 seed: 0,
+                deleted: Vec::new(),
             },
             guides: Vec::new(),
         }
