@@ -23,6 +23,8 @@
 pub mod curve;
 pub mod drawing;
 pub mod error;
+#[doc(hidden)]
+pub mod fuzzing;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod guide;
