@@ -40,6 +40,12 @@ pub struct GuideArgs {
     /// the embedded one); it must have the viewBox's size.
     #[arg(long, value_name = "IMAGE")]
     pub source: Option<PathBuf>,
+    /// Refuse an INPUT larger than this, in bytes.
+    #[arg(long, value_name = "BYTES")]
+    pub max_svg_bytes: Option<u64>,
+    /// Refuse an INPUT of more XML nodes (elements, text, comments) than this.
+    #[arg(long, value_name = "N")]
+    pub max_svg_nodes: Option<u32>,
     /// The pipeline's options; each one given here overrides the stored one.
     #[command(flatten)]
     pub pipeline: PipelineArgs,
@@ -106,8 +112,9 @@ fn same_file(a: &Path, b: &Path) -> bool {
 /// One re-run: read, lay the options given over the stored ones, guide,
 /// splice, write (the backup first with --in-place).
 fn once(args: &GuideArgs, output: &Path) -> Result<()> {
-    let text = read::read_text(&args.input)?;
-    let edited = Edited::parse(&args.input, &text, args.source.as_deref())?;
+    let limits = read::SvgLimits::given(args.max_svg_bytes, args.max_svg_nodes);
+    let text = read::read_text_with(&args.input, &limits)?;
+    let edited = Edited::parse_with(&args.input, &text, args.source.as_deref(), &limits)?;
     let options = args.pipeline.overlay(edited.stored_options()?);
     let writing = args.out.overlay(edited.stored_output());
     let result = edited.rerun(&options, &writing)?;

@@ -10,7 +10,7 @@ use fewlines::render::OutputSettings;
 use serde_json::{Map, Value};
 
 /// `cli` with `[default: …]` added to the help of every `image` and `mesh`
-/// option that has a default in its record.
+/// option that has a default in its record, and of `guide`'s limits.
 pub fn with_defaults(cli: Command) -> Command {
     let output = record(&OutputSettings::default());
     let mut image = record(&ImageOptions::default());
@@ -21,8 +21,17 @@ pub fn with_defaults(cli: Command) -> Command {
     image.extend(output.clone());
     let mut mesh = record(&MeshOptions::default());
     mesh.extend(output);
+    let limits = MeshOptions::default().load_limits();
+    mesh.insert("max-triangles".into(), limits.max_triangles.into());
+    mesh.insert("max-line-bytes".into(), limits.max_line_bytes.into());
+    let svg = fewlines::guide::read::SvgLimits::default();
+    let guide = Map::from_iter([
+        ("max-svg-bytes".to_string(), svg.max_bytes.into()),
+        ("max-svg-nodes".to_string(), svg.max_nodes.into()),
+    ]);
     cli.mut_subcommand("image", |c| annotate(c, &image))
         .mut_subcommand("mesh", |c| annotate(c, &mesh))
+        .mut_subcommand("guide", |c| annotate(c, &guide))
 }
 
 fn record(value: &impl serde::Serialize) -> Map<String, Value> {

@@ -93,6 +93,12 @@ pub struct MeshArgs {
     /// depth of the centre.
     #[arg(long, value_name = "A:B", value_parser = parse_model_scale, conflicts_with = "width")]
     pub model_scale: Option<ModelScale>,
+    /// Refuse a mesh of more triangles than this (after polygons are split).
+    #[arg(long, value_name = "N")]
+    pub max_triangles: Option<u64>,
+    /// Refuse an OBJ or ASCII STL file with a line longer than this, in bytes.
+    #[arg(long, value_name = "BYTES")]
+    pub max_line_bytes: Option<u64>,
     /// Style, physical size and resolution of the output.
     #[command(flatten)]
     pub out: super::output::OutputArgs,
@@ -215,7 +221,9 @@ impl MeshArgs {
             offset,
             min_weight,
             weight_scale,
-            supersample
+            supersample,
+            max_triangles,
+            max_line_bytes
         );
         o.hidden |= self.hidden;
         o.parts |= self.parts;

@@ -53,7 +53,18 @@ impl<'a> Edited<'a> {
     /// fewlines did not write needs `source`; one drawn from a mesh is
     /// refused.
     pub fn parse(path: &'a Path, text: &'a str, source: Option<&'a Path>) -> Result<Edited<'a>> {
-        let doc = read::parse(path, text)?;
+        Edited::parse_with(path, text, source, &read::SvgLimits::default())
+    }
+
+    /// [`Edited::parse`] within `limits` (`--max-svg-bytes`,
+    /// `--max-svg-nodes`).
+    pub fn parse_with(
+        path: &'a Path,
+        text: &'a str,
+        source: Option<&'a Path>,
+        limits: &read::SvgLimits,
+    ) -> Result<Edited<'a>> {
+        let doc = read::parse_with(path, text, limits)?;
         let provenance = read::provenance(path, &doc)?;
         if provenance.is_none() && source.is_none() {
             return Err(Error::bad_input(

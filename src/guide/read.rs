@@ -7,24 +7,69 @@ use base64::Engine;
 use std::path::Path;
 
 pub use crate::vocabulary::{INKSCAPE_NS, PROVENANCE_ID, SOURCE_IMAGE_ID, SVG_NS, XLINK_NS};
-/// Largest SVG file read, in bytes (1 GiB).
+/// Largest SVG file read, in bytes (1 GiB): the default of `--max-svg-bytes`.
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
-/// Largest number of XML nodes parsed.
+/// Largest number of XML nodes parsed: the default of `--max-svg-nodes`.
 pub const MAX_NODES: u32 = 20_000_000;
+
+/// How large an edited SVG may be (`fewlines guide --max-svg-bytes`,
+/// `--max-svg-nodes`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SvgLimits {
+    /// Most bytes in the file.
+    pub max_bytes: u64,
+    /// Most XML nodes (elements, text runs, comments, attributes' owners
+    /// all count, as roxmltree counts them).
+    pub max_nodes: u32,
+}
+
+impl Default for SvgLimits {
+    fn default() -> Self {
+        SvgLimits {
+            max_bytes: MAX_FILE_BYTES,
+            max_nodes: MAX_NODES,
+        }
+    }
+}
+
+impl SvgLimits {
+    /// The defaults with each limit given put in its place.
+    pub fn given(max_bytes: Option<u64>, max_nodes: Option<u32>) -> SvgLimits {
+        let d = SvgLimits::default();
+        SvgLimits {
+            max_bytes: max_bytes.unwrap_or(d.max_bytes),
+            max_nodes: max_nodes.unwrap_or(d.max_nodes),
+        }
+    }
+
+    fn check_len(&self, path: &Path, len: u64) -> Result<()> {
+        if len > self.max_bytes {
+            return Err(Error::bad_input(
+                path,
+                format!(
+                    "file is {len} bytes, over the limit of {} (see --max-svg-bytes)",
+                    self.max_bytes
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
 
 /// Reads `path` as UTF-8 text, refusing files over [`MAX_FILE_BYTES`].
 pub fn read_text(path: &Path) -> Result<String> {
+    read_text_with(path, &SvgLimits::default())
+}
+
+/// Reads `path` as UTF-8 text, refusing files over `limits.max_bytes`
+/// before reading them.
+pub fn read_text_with(path: &Path, limits: &SvgLimits) -> Result<String> {
     let bad = |cause: String| Error::bad_input(path, cause);
     let meta = std::fs::metadata(path).map_err(|e| bad(io_cause(&e)))?;
     if meta.is_dir() {
         return Err(bad("is a directory".into()));
     }
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(bad(format!(
-            "file is {} bytes, over the limit of {MAX_FILE_BYTES}",
-            meta.len()
-        )));
-    }
+    limits.check_len(path, meta.len())?;
     let bytes = std::fs::read(path).map_err(|e| bad(io_cause(&e)))?;
     String::from_utf8(bytes).map_err(|_| bad("not UTF-8 text (is it an SVG?)".into()))
 }
@@ -42,6 +87,16 @@ fn io_cause(e: &std::io::Error) -> String {
 /// external entities are never fetched (roxmltree has no resolver here and
 /// does no I/O).
 pub fn parse<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>> {
+    parse_with(path, text, &SvgLimits::default())
+}
+
+/// [`parse`] within `limits`: longer text, or more nodes, are refused.
+pub fn parse_with<'a>(
+    path: &Path,
+    text: &'a str,
+    limits: &SvgLimits,
+) -> Result<roxmltree::Document<'a>> {
+    limits.check_len(path, text.len() as u64)?;
     let refuse = || {
         Error::bad_input(
             path,
@@ -53,11 +108,19 @@ pub fn parse<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>> 
     }
     let opts = roxmltree::ParsingOptions {
         allow_dtd: true,
-        nodes_limit: MAX_NODES,
+        nodes_limit: limits.max_nodes,
         entity_resolver: None,
     };
-    let doc = roxmltree::Document::parse_with_options(text, opts)
-        .map_err(|e| Error::bad_input(path, format!("malformed SVG: {e}")))?;
+    let doc = roxmltree::Document::parse_with_options(text, opts).map_err(|e| match e {
+        roxmltree::Error::NodesLimitReached => Error::bad_input(
+            path,
+            format!(
+                "more than {} XML nodes, over the limit (see --max-svg-nodes)",
+                limits.max_nodes
+            ),
+        ),
+        e => Error::bad_input(path, format!("malformed SVG: {e}")),
+    })?;
     let root = doc.root_element();
     if text[..root.range().start].contains("<!ENTITY") {
         return Err(refuse());

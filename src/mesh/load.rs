@@ -46,6 +46,13 @@ pub fn load_obj_parts(
     path: &Path,
     split_parts: bool,
 ) -> Result<(TriMesh, LoadReport)> {
+    read_obj(bytes, path)?.finish(split_parts, path)
+}
+
+/// Parses OBJ text into a soup of every face, checked for what only the
+/// text can tell (an empty or binary file, a bad line, no faces); the
+/// welding and the rest of the validation are [`Soup::finish`]'s.
+pub(crate) fn read_obj(bytes: &[u8], path: &Path) -> Result<Soup> {
     let bad = |cause: String| Error::bad_input(path, cause);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(bad("empty OBJ file".into()));
@@ -83,7 +90,7 @@ pub fn load_obj_parts(
     if soup.triangles.is_empty() {
         return Err(bad("no faces (an OBJ mesh needs `f` lines)".into()));
     }
-    soup.finish(split_parts, path)
+    Ok(soup)
 }
 
 /// Concatenates tobj's models (one per `o`/`g`) into one soup, a part per

@@ -110,6 +110,14 @@ pub struct MeshOptions {
     /// (default none: the page is the canvas at 96 px an inch).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model_scale: Option<ModelScale>,
+    /// Largest mesh drawn, in triangles (default 20 million). A safety
+    /// limit of the machine that runs, not part of the drawing: not stored.
+    #[serde(skip)]
+    pub max_triangles: u64,
+    /// Longest line of an OBJ or ASCII STL file, in bytes (default 1 MiB).
+    /// A safety limit: not stored.
+    #[serde(skip)]
+    pub max_line_bytes: u64,
 }
 
 impl Default for MeshOptions {
@@ -132,6 +140,8 @@ impl Default for MeshOptions {
             parts: false,
             units: None,
             model_scale: None,
+            max_triangles: input::limits::DEFAULT_MAX_TRIANGLES,
+            max_line_bytes: input::limits::DEFAULT_MAX_LINE_BYTES,
         }
     }
 }
@@ -178,7 +188,18 @@ impl MeshOptions {
         if let Some(s) = self.model_scale {
             s.validate()?;
         }
+        if self.max_triangles == 0 || self.max_line_bytes == 0 {
+            return bad("--max-triangles and --max-line-bytes must be at least 1".into());
+        }
         Ok(())
+    }
+
+    /// The limits on the mesh file (`max-triangles`, `max-line-bytes`).
+    pub fn load_limits(&self) -> input::LoadLimits {
+        input::LoadLimits {
+            max_triangles: self.max_triangles,
+            max_line_bytes: self.max_line_bytes,
+        }
     }
 }
 
@@ -288,7 +309,7 @@ pub fn analyse_with_camera(
 /// Reads the mesh at `path` (OBJ, STL, PLY, glTF, by content) and draws it.
 pub fn draw_mesh(path: &Path, opts: &MeshOptions) -> Result<MeshResult> {
     opts.validate()?;
-    let (mesh, report) = input::load_file(path, opts.parts)?;
+    let (mesh, report) = input::load_file_with(path, opts.parts, &opts.load_limits())?;
     draw_trimesh(&mesh, report, &path.display().to_string(), opts)
 }
 
@@ -296,7 +317,8 @@ pub fn draw_mesh(path: &Path, opts: &MeshOptions) -> Result<MeshResult> {
 /// it in errors and provenance. A glTF's external buffers are refused.
 pub fn draw_mesh_bytes(bytes: &[u8], name: &str, opts: &MeshOptions) -> Result<MeshResult> {
     opts.validate()?;
-    let (mesh, report) = input::load_bytes(bytes, Path::new(name), opts.parts, None)?;
+    let limits = opts.load_limits();
+    let (mesh, report) = input::load_bytes_with(bytes, Path::new(name), opts.parts, None, &limits)?;
     draw_trimesh(&mesh, report, name, opts)
 }
 

@@ -4,6 +4,7 @@
 //! ([`crate::mesh::soup`]). See docs/ARCHITECTURE.md, "Mesh input".
 
 pub mod gltf;
+pub mod limits;
 pub mod ply;
 pub mod sniff;
 pub mod stl;
@@ -12,12 +13,22 @@ pub mod uri;
 use crate::mesh::load::{self, MAX_FILE_BYTES};
 use crate::mesh::trimesh::{LoadReport, TriMesh};
 use crate::{Error, Result};
+pub use limits::LoadLimits;
 use sniff::Format;
 use std::path::Path;
 
 /// Reads and validates the mesh file at `path`, in whatever format its
 /// content is; with `split_parts` its parts are kept ([`TriMesh::parts`]).
 pub fn load_file(path: &Path, split_parts: bool) -> Result<(TriMesh, LoadReport)> {
+    load_file_with(path, split_parts, &LoadLimits::default())
+}
+
+/// [`load_file`] within `limits`.
+pub fn load_file_with(
+    path: &Path,
+    split_parts: bool,
+    limits: &LoadLimits,
+) -> Result<(TriMesh, LoadReport)> {
     let meta = std::fs::metadata(path).map_err(|e| Error::bad_input(path, e))?;
     if meta.is_dir() {
         return Err(Error::bad_input(path, "is a directory, not a mesh file"));
@@ -33,7 +44,7 @@ pub fn load_file(path: &Path, split_parts: bool) -> Result<(TriMesh, LoadReport)
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    load_bytes(&bytes, path, split_parts, Some(dir))
+    load_bytes_with(&bytes, path, split_parts, Some(dir), limits)
 }
 
 /// Reads and validates a mesh held in memory; `path` names it in errors
@@ -45,16 +56,34 @@ pub fn load_bytes(
     split_parts: bool,
     dir: Option<&Path>,
 ) -> Result<(TriMesh, LoadReport)> {
+    load_bytes_with(bytes, path, split_parts, dir, &LoadLimits::default())
+}
+
+/// [`load_bytes`] within `limits`: a text format's lines (and an OBJ's
+/// faces) are checked before it is parsed, every format's triangles before
+/// they are welded.
+pub fn load_bytes_with(
+    bytes: &[u8],
+    path: &Path,
+    split_parts: bool,
+    dir: Option<&Path>,
+    limits: &LoadLimits,
+) -> Result<(TriMesh, LoadReport)> {
     let named = Format::from_extension(path);
     let format = detect_or_guess(bytes, named);
-    let (mesh, mut report) = match format {
-        Format::Obj => load::load_obj_parts(bytes, path, split_parts)?,
-        Format::StlBinary => stl::read_binary(bytes, path)?.finish(split_parts, path)?,
-        Format::StlAscii => stl::read_ascii(bytes, path)?.finish(split_parts, path)?,
-        Format::Ply => ply::read(bytes, path)?.finish(split_parts, path)?,
-        Format::Gltf => gltf::read(bytes, path, false, dir)?.finish(split_parts, path)?,
-        Format::Glb => gltf::read(bytes, path, true, dir)?.finish(split_parts, path)?,
+    if matches!(format, Format::Obj | Format::StlAscii) {
+        limits.check_text(path, bytes, format == Format::Obj)?;
+    }
+    let soup = match format {
+        Format::Obj => load::read_obj(bytes, path)?,
+        Format::StlBinary => stl::read_binary(bytes, path)?,
+        Format::StlAscii => stl::read_ascii(bytes, path)?,
+        Format::Ply => ply::read(bytes, path)?,
+        Format::Gltf => gltf::read(bytes, path, false, dir)?,
+        Format::Glb => gltf::read(bytes, path, true, dir)?,
     };
+    limits.check_triangles(path, soup.triangles.len() as u64)?;
+    let (mesh, mut report) = soup.finish(split_parts, path)?;
     report.format = Some(format);
     if let Some(n) = named.filter(|n| !n.same_family(format)) {
         report.notes.push(format!(
