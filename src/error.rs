@@ -65,11 +65,13 @@ impl GpuError {
 }
 
 impl Error {
-    /// A [`Error::BadInput`] for `path` with `cause`.
+    /// A [`Error::BadInput`] for `path` with `cause`, kept on one line: a
+    /// control character the cause quotes from the input (a parser's
+    /// "expected '>' not '\n'") is written as its escape.
     pub fn bad_input(path: impl Into<PathBuf>, cause: impl std::fmt::Display) -> Self {
         Error::BadInput {
             path: path.into(),
-            cause: cause.to_string(),
+            cause: escape_controls(&cause.to_string()),
         }
     }
 
@@ -80,6 +82,22 @@ impl Error {
             Error::BadInput { .. } | Error::BadParameter(_) | Error::Gpu(_)
         )
     }
+}
+
+/// `text` with every control character as its Rust escape (`\n`, `\u{1b}`).
+fn escape_controls(text: &str) -> String {
+    if !text.chars().any(char::is_control) {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_debug().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// The library's result type.
@@ -104,5 +122,15 @@ mod tests {
         assert_eq!(w.source().unwrap().to_string(), "denied");
         assert!(!w.is_bad_input());
         assert!(!Error::Internal("x".into()).is_bad_input());
+    }
+
+    #[test]
+    fn a_bad_input_cause_quoting_control_characters_stays_on_one_line() {
+        // Found by fuzzing the guide reader: roxmltree's message quotes the
+        // byte it did not expect.
+        let e = Error::bad_input("a.svg", "expected '>' not '\n' or '\u{1b}'");
+        assert_eq!(e.to_string(), "a.svg: expected '>' not '\\n' or '\\u{1b}'");
+        let plain = Error::bad_input("a.svg", "no faces, é");
+        assert_eq!(plain.to_string(), "a.svg: no faces, é");
     }
 }

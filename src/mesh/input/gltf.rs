@@ -42,6 +42,24 @@ fn document(json: &[u8]) -> std::result::Result<gltf::Document, String> {
     use gltf::json::validation::{Error as Invalid, Validate};
     let root: gltf::json::Root = gltf::json::deserialize::from_slice(json)
         .map_err(|e| format!("invalid glTF JSON ({})", one_line(&e.to_string())))?;
+    // The crate's own check of a primitive indexes `accessors` with the
+    // POSITION index before any index is checked, and panics on one out of
+    // range (found by fuzzing): that index is checked here first.
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let position = gltf::json::validation::Checked::Valid(gltf::Semantic::Positions);
+            if let Some(i) = prim.attributes.get(&position) {
+                if i.value() >= root.accessors.len() {
+                    return Err(format!(
+                        "invalid glTF: meshes[{m}].primitives[{p}].attributes.POSITION: \
+                         accessor {} of the {} there are",
+                        i.value(),
+                        root.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
     let mut problems = Vec::new();
     root.validate(&root, gltf::json::Path::new, &mut |path, e| {
         let at = path().0;
