@@ -193,27 +193,93 @@ pub fn encode_parts(
     Ok((bytes, report))
 }
 
-/// Writes `bytes` to a temporary file beside `path`, then renames it.
+/// The temporary file [`write_atomic`] writes before renaming it to
+/// `path`: beside it, hidden, and named as temporary,
+/// `.NAME.fewlines-tmp-PID`. A process killed (SIGKILL, power loss) before
+/// the rename leaves it behind; the target itself is never partial.
+pub fn temp_path(path: &Path) -> std::path::PathBuf {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    dir.join(format!(".{name}.{TEMP_MARK}{}", std::process::id()))
+}
+
+/// What every temporary output's name holds (see [`temp_path`]).
+pub const TEMP_MARK: &str = "fewlines-tmp-";
+
+/// Writes `bytes` to a temporary file beside `path` ([`temp_path`]),
+/// flushes it to disk, then renames it over `path`: at every moment `path`
+/// is absent, the old file or the complete new one. On an error the
+/// temporary file is removed. A file (or link) already at the temporary
+/// name, left by an earlier process of the same id, is replaced rather
+/// than written through.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let fail = |source: std::io::Error| Error::Write {
         path: path.to_path_buf(),
         source,
     };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
+    let tmp = temp_path(path);
+    let create = || {
+        std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
     };
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.unwrap_or_default(),
-        std::process::id()
-    ));
-    let result = std::fs::File::create(&tmp)
+    let file = match create() {
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+            std::fs::remove_file(&tmp).and_then(|_| create())
+        }
+        other => other,
+    };
+    let result = file
         .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_all()))
         .and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    match result {
+        Ok(()) => {
+            // The rename itself reaches the disk with the directory.
+            if let Some(dir) = tmp.parent() {
+                let _ = std::fs::File::open(dir).and_then(|d| d.sync_all());
+            }
+            Ok(())
+        }
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(fail(e))
+        }
     }
-    result.map_err(fail)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_writes_replace_the_target_and_leave_no_temporary_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("out.svg");
+        std::fs::write(&target, b"old").unwrap();
+        // A stale temporary file of this process id is replaced, not appended to.
+        std::fs::write(temp_path(&target), b"stale stale stale").unwrap();
+        write_atomic(&target, b"new").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("out.svg")]);
+        let name = temp_path(&target);
+        let name = name.file_name().unwrap().to_str().unwrap();
+        assert!(name.starts_with(".out.svg.fewlines-tmp-"), "{name}");
+        // A failed write (the target is a directory) removes its temporary file.
+        let sub = dir.path().join("sub.svg");
+        std::fs::create_dir(&sub).unwrap();
+        std::fs::write(sub.join("x"), b"x").unwrap();
+        assert!(write_atomic(&sub, b"new").is_err());
+        assert!(!temp_path(&sub).exists());
+    }
 }
