@@ -56,10 +56,11 @@ mod tests {
             .unwrap();
         assert!(png_with_crcs(&png).is_none(), "already right");
         let mut broken = png.clone();
-        broken[16] ^= 1; // the width in IHDR
+        broken[29] ^= 1; // IHDR's CRC: 8 signature + 4 length + 4 type + 13 data
+        assert_eq!(png_with_crcs(&broken).unwrap(), png);
+        broken[17] ^= 1; // and its width, which the mended CRC then covers
         let mended = png_with_crcs(&broken).unwrap();
-        assert_eq!(mended.len(), png.len());
-        assert!(image::load_from_memory(&mended).is_ok());
+        assert_eq!(crc32(&mended[12..29]).to_be_bytes(), mended[29..33]);
         assert!(png_with_crcs(b"GIF89a").is_none());
     }
 }

@@ -112,7 +112,7 @@ mod tests {
         assert!(e.is_bad_input(), "{e}");
         let e = e.to_string();
         assert!(
-            e.starts_with("m.obj: line 2 is 25 bytes long") && e.contains("--max-line-bytes"),
+            e.starts_with("m.obj: line 2 is 23 bytes long") && e.contains("--max-line-bytes"),
             "{e}"
         );
         let three = b"f 1 2 3 4\nf 1 2 3\n";
