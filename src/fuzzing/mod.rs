@@ -204,6 +204,20 @@ pub fn style(data: &[u8]) {
     };
     let drawing = small_drawing();
     let writing = OutputOptions::new(style);
+    let placement = writing.placement(drawing).expect("the default page fits");
+    let marks = crate::style::resolve(drawing, &writing.style, placement.px_per_mm());
+    for mark in marks.iter().flatten() {
+        let mesh = render::tessellate::tessellate(mark, 1.0);
+        let finite = mesh
+            .vertices
+            .iter()
+            .all(|v| v.x.is_finite() && v.y.is_finite());
+        assert!(
+            finite,
+            "a PNG outline of stroke {} is not finite",
+            mark.stroke
+        );
+    }
     for format in [Format::Svg, Format::Pdf, Format::Png] {
         let (bytes, _) = match render::encode(drawing, format, &writing) {
             Ok(b) => b,

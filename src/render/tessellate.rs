@@ -51,6 +51,12 @@ impl Mesh {
     }
 }
 
+/// The widest stroke tessellated, in output pixels: lyon works in f32, and
+/// its joins of wider (or non-finite) strokes are NaN. Such a mark is left
+/// out of the raster (no style or option can ask for one: style widths stop
+/// at 1000 in their unit).
+const MAX_WIDTH_PX: f64 = 1.0e6;
+
 /// Tessellates `mark` at `scale` output pixels per canvas pixel.
 pub fn tessellate(mark: &Mark, scale: f64) -> Mesh {
     let mut buffers: VertexBuffers<Vertex, u32> = VertexBuffers::new();
@@ -91,7 +97,7 @@ pub fn tessellate(mark: &Mark, scale: f64) -> Mesh {
 fn piece_path(mark: &Mark, piece: &kurbo::BezPath, scale: f64) -> Option<Path> {
     // About two output pixels between points, at least a point per canvas pixel.
     let pts = flatten(piece, (2.0 / scale).min(1.0));
-    if pts.len() < 2 {
+    if pts.len() < 2 || !(mark.width * scale <= MAX_WIDTH_PX) {
         return None;
     }
     let mut along = Vec::with_capacity(pts.len());
@@ -183,6 +189,13 @@ mod tests {
         assert!((far - 30.0).abs() < 2.5, "advancement in canvas px: {far}");
         assert!(m.vertices.iter().any(|v| v.side == 0.0));
         assert!(m.vertices.iter().any(|v| v.side == 1.0));
+    }
+
+    #[test]
+    fn a_stroke_too_wide_for_f32_joins_is_left_out() {
+        assert!(tessellate(&mark(3.0e30, 0.0), 1.0).vertices.is_empty());
+        assert!(tessellate(&mark(f64::NAN, 0.0), 1.0).vertices.is_empty());
+        assert!(!tessellate(&mark(4.0, 0.0), 1.0).vertices.is_empty());
     }
 
     #[test]

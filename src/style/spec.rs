@@ -282,8 +282,8 @@ impl StyleSpec {
             return bad("texture.paper", "expected a colour #rrggbb");
         }
         let w = &self.width;
-        if !(finite_nonneg(w.min) && finite_nonneg(w.max) && w.min <= w.max) {
-            return bad("width.max", "width needs 0 ≤ min ≤ max");
+        if !(finite_nonneg(w.min) && w.min <= w.max && w.max <= MAX_WIDTH) {
+            return bad("width.max", "width needs 0 ≤ min ≤ max ≤ 1000");
         }
         if !(finite_nonneg(w.scale) && w.scale <= 100.0) {
             return bad("width.scale", "expected a factor in [0, 100]");
@@ -365,6 +365,11 @@ impl StyleSpec {
         Ok(())
     }
 }
+
+/// The widest stroke a style may ask for, in its unit (1000 px or 1 m):
+/// far wider than any drawing, and small enough that outline geometry
+/// stays finite (fuzzing found a width of 3e30 mm making NaN outlines).
+const MAX_WIDTH: f64 = 1000.0;
 
 fn check_dash(dash: &[f64]) -> Result<(), String> {
     if dash.is_empty() {
@@ -454,6 +459,16 @@ mod tests {
         let e = StyleSpec::parse("colour = \"#000000\"\n[width]\nmni = 1\n").unwrap_err();
         assert_eq!((e.line, e.key.as_str()), (3, "width.mni"), "{e}");
         assert!(e.message.contains("unknown field"), "{e}");
+    }
+
+    #[test]
+    fn a_width_wider_than_any_drawing_is_refused() {
+        // Found by fuzzing: 3e30 mm made the PNG outline's joins NaN.
+        let text = "plotter = true\n[width]\nunit = \"mm\"\nmax = 3e30\n";
+        let e = StyleSpec::parse(text).unwrap_err();
+        assert_eq!((e.line, e.key.as_str()), (4, "width.max"), "{e}");
+        assert!(e.message.contains("≤ 1000"), "{e}");
+        assert!(StyleSpec::parse("[width]\nmax = 1000\n").is_ok());
     }
 
     #[test]
