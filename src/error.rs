@@ -18,8 +18,10 @@ pub enum Error {
         /// One line saying what is wrong.
         cause: String,
     },
-    /// A parameter is out of its range.
-    #[error("{0}")]
+    /// A parameter is out of its range. Shown on one line: a value it
+    /// quotes (which may come from a file's provenance) has its control
+    /// characters escaped.
+    #[error("{}", escape_controls(.0))]
     BadParameter(String),
     /// `--backend gpu` was asked for and the GPU could not do the work (no
     /// adapter, a lost device, an image over the adapter's limits, or a
@@ -132,5 +134,8 @@ mod tests {
         assert_eq!(e.to_string(), "a.svg: expected '>' not '\\n' or '\\u{1b}'");
         let plain = Error::bad_input("a.svg", "no faces, é");
         assert_eq!(plain.to_string(), "a.svg: no faces, é");
+        // Found by fuzzing the provenance: a stored page quoted back.
+        let page = Error::BadParameter("--page `a\nb\u{c}`: use A4".into());
+        assert_eq!(page.to_string(), "--page `a\\nb\\u{c}`: use A4");
     }
 }
