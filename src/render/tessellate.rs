@@ -97,7 +97,8 @@ pub fn tessellate(mark: &Mark, scale: f64) -> Mesh {
 fn piece_path(mark: &Mark, piece: &kurbo::BezPath, scale: f64) -> Option<Path> {
     // About two output pixels between points, at least a point per canvas pixel.
     let pts = flatten(piece, (2.0 / scale).min(1.0));
-    if pts.len() < 2 || !(mark.width * scale <= MAX_WIDTH_PX) {
+    let width = mark.width * scale;
+    if pts.len() < 2 || !width.is_finite() || width > MAX_WIDTH_PX {
         return None;
     }
     let mut along = Vec::with_capacity(pts.len());
