@@ -18,8 +18,10 @@ pub enum Error {
         /// One line saying what is wrong.
         cause: String,
     },
-    /// A parameter is out of its range.
-    #[error("{0}")]
+    /// A parameter is out of its range. Shown on one line: a value it
+    /// quotes (which may come from a file's provenance) has its control
+    /// characters escaped.
+    #[error("{}", escape_controls(.0))]
     BadParameter(String),
     /// `--backend gpu` was asked for and the GPU could not do the work (no
     /// adapter, a lost device, an image over the adapter's limits, or a
@@ -65,11 +67,13 @@ impl GpuError {
 }
 
 impl Error {
-    /// A [`Error::BadInput`] for `path` with `cause`.
+    /// A [`Error::BadInput`] for `path` with `cause`, kept on one line: a
+    /// control character the cause quotes from the input (a parser's
+    /// "expected '>' not '\n'") is written as its escape.
     pub fn bad_input(path: impl Into<PathBuf>, cause: impl std::fmt::Display) -> Self {
         Error::BadInput {
             path: path.into(),
-            cause: cause.to_string(),
+            cause: escape_controls(&cause.to_string()),
         }
     }
 
@@ -94,6 +98,22 @@ impl Error {
     }
 }
 
+/// `text` with every control character as its Rust escape (`\n`, `\u{1b}`).
+fn escape_controls(text: &str) -> String {
+    if !text.chars().any(char::is_control) {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_debug().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
@@ -116,5 +136,18 @@ mod tests {
         assert_eq!(w.source().unwrap().to_string(), "denied");
         assert!(!w.is_bad_input());
         assert!(!Error::Internal("x".into()).is_bad_input());
+    }
+
+    #[test]
+    fn a_bad_input_cause_quoting_control_characters_stays_on_one_line() {
+        // Found by fuzzing the guide reader: roxmltree's message quotes the
+        // byte it did not expect.
+        let e = Error::bad_input("a.svg", "expected '>' not '\n' or '\u{1b}'");
+        assert_eq!(e.to_string(), "a.svg: expected '>' not '\\n' or '\\u{1b}'");
+        let plain = Error::bad_input("a.svg", "no faces, é");
+        assert_eq!(plain.to_string(), "a.svg: no faces, é");
+        // Found by fuzzing the provenance: a stored page quoted back.
+        let page = Error::BadParameter("--page `a\nb\u{c}`: use A4".into());
+        assert_eq!(page.to_string(), "--page `a\\nb\\u{c}`: use A4");
     }
 }
