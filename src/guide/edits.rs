@@ -15,7 +15,7 @@
 use crate::drawing::DeletedStroke;
 use crate::vocabulary::Layer;
 use crate::{Drawing, Stroke};
-use kurbo::{BezPath, ParamCurve, ParamCurveArclen, Point};
+use kurbo::{BezPath, ParamCurve, Point};
 use std::collections::HashMap;
 
 /// Mean distance in px under which two centre lines are the same stroke.
@@ -243,26 +243,46 @@ fn parse_id(id: &str) -> Option<(&str, bool)> {
     }
 }
 
-/// [`SAMPLES`] points evenly along `curve`'s length.
+/// [`SAMPLES`] points evenly along `curve`'s length, measured on its
+/// polyline of 8 points a segment (no arc-length solving: an edited
+/// document's curves may be huge or degenerate). Empty for a curve with a
+/// non-finite point or no length.
 pub fn sample(curve: &BezPath) -> Vec<Point> {
-    let segs: Vec<kurbo::PathSeg> = curve.segments().collect();
-    let lengths: Vec<f64> = segs.iter().map(|s| s.arclen(1e-3)).collect();
-    let total: f64 = lengths.iter().sum();
-    if segs.is_empty() || total <= 0.0 {
+    const PER_SEGMENT: usize = 8;
+    let mut poly: Vec<Point> = Vec::new();
+    for seg in curve.segments() {
+        if poly.is_empty() {
+            poly.push(seg.start());
+        }
+        poly.extend((1..=PER_SEGMENT).map(|i| seg.eval(i as f64 / PER_SEGMENT as f64)));
+    }
+    if poly.len() < 2 || poly.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
         return Vec::new();
     }
-    (0..SAMPLES)
-        .map(|i| {
-            let mut at = total * i as f64 / (SAMPLES - 1) as f64;
-            for (s, &l) in segs.iter().zip(&lengths) {
-                if at <= l || std::ptr::eq(s, segs.last().unwrap_or(s)) {
-                    return s.eval(s.inv_arclen(at.min(l), 1e-3));
-                }
-                at -= l;
-            }
-            segs[segs.len() - 1].end()
-        })
-        .collect()
+    let mut along = vec![0.0];
+    for w in poly.windows(2) {
+        along.push(along[along.len() - 1] + w[0].distance(w[1]));
+    }
+    let total = along[along.len() - 1];
+    if !(total > 0.0 && total.is_finite()) {
+        return Vec::new();
+    }
+    let mut out = Vec::with_capacity(SAMPLES);
+    let mut k = 1;
+    for i in 0..SAMPLES {
+        let at = total * i as f64 / (SAMPLES - 1) as f64;
+        while k < along.len() - 1 && along[k] < at {
+            k += 1;
+        }
+        let span = along[k] - along[k - 1];
+        let t = if span > 0.0 {
+            ((at - along[k - 1]) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        out.push(poly[k - 1].lerp(poly[k], t));
+    }
+    out
 }
 
 /// The mean, both ways, of each point's distance to the other polyline's
@@ -318,6 +338,19 @@ mod tests {
             out,
             "<g><path id=\"image-0001\" d=\"M0 0 L1 1\" fill=\"#ff0000\" fill-opacity=\"1\" style=\"stroke:#00f\"/></g>"
         );
+    }
+
+    #[test]
+    fn hostile_centre_lines_sample_to_nothing_or_stay_finite() {
+        // A mutated document's curves: NaN, and a 1e300 control point (an
+        // arc-length solver took minutes on such curves).
+        let nan = BezPath::from_svg("M0 0 C1 1 NaN 2 3 3").unwrap_or_default();
+        assert!(sample(&nan).is_empty());
+        let huge = BezPath::from_svg("M0 0 C1e300 0 0 1e300 1 1 L5 5").unwrap();
+        assert!(sample(&huge)
+            .iter()
+            .all(|p| p.x.is_finite() && p.y.is_finite()));
+        assert_eq!(sample(&BezPath::from_svg("M2 2 L2 2").unwrap()), vec![]);
     }
 
     #[test]
