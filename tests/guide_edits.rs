@@ -41,17 +41,6 @@ fn centre(svg: &str, id: &str) -> Option<Vec<kurbo::Point>> {
     ))
 }
 
-fn mean_gap(a: &[kurbo::Point], b: &[kurbo::Point]) -> f64 {
-    a.iter()
-        .map(|p| {
-            b.iter()
-                .map(|q| p.distance(*q))
-                .fold(f64::INFINITY, f64::min)
-        })
-        .sum::<f64>()
-        / a.len() as f64
-}
-
 fn guide(input: &std::path::Path, output: &std::path::Path) -> String {
     let r = fewlines(&["guide", s(input), "-o", s(output)]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
@@ -73,9 +62,10 @@ fn repainted_strokes_keep_their_paint_and_deleted_ones_stay_deleted() {
     assert_eq!(red, ["image-0003"], "the repainted stroke, and only it");
     let deleted = centre(&edited, "image-0006").expect("the deleted stroke's centre line");
     let again_there = |svg: &str| {
-        line_paths(svg)
-            .iter()
-            .any(|(id, _)| centre(svg, id).is_some_and(|c| mean_gap(&deleted, &c) < 3.0))
+        line_paths(svg).iter().any(|(id, _)| {
+            centre(svg, id)
+                .is_some_and(|c| fewlines::guide::edits::mean_distance(&deleted, &c) < 3.0)
+        })
     };
     assert!(!again_there(&once), "image-0006 came back");
     assert!(

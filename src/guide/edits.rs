@@ -287,7 +287,7 @@ pub fn sample(curve: &BezPath) -> Vec<Point> {
 
 /// The mean, both ways, of each point's distance to the other polyline's
 /// nearest sample.
-fn mean_distance(a: &[Point], b: &[Point]) -> f64 {
+pub fn mean_distance(a: &[Point], b: &[Point]) -> f64 {
     if a.is_empty() || b.is_empty() {
         return f64::INFINITY;
     }

@@ -167,6 +167,18 @@ impl Placement {
     pub fn px_per_mm(&self) -> f64 {
         1.0 / self.mm_per_px
     }
+
+    /// The whole page in canvas pixels as (x, y, width, height), the canvas
+    /// at the origin: the SVG's viewBox and the paper layer's rect.
+    pub fn page_in_canvas(&self) -> [f64; 4] {
+        let px = |mm: f64| mm / self.mm_per_px;
+        [
+            px(-self.left),
+            px(-self.top),
+            px(self.page_width),
+            px(self.page_height),
+        ]
+    }
 }
 
 /// A `w`×`h` px canvas at `s` mm a pixel, centred on a `pw`×`ph` mm page.

@@ -312,12 +312,7 @@ pub fn write(
         match layer {
             Layer::Paper => {
                 // The page in canvas units, as the SVG's paper layer.
-                let s = placement.mm_per_px;
-                let (x, y) = ((-placement.left / s) as f32, (-placement.top / s) as f32);
-                let (w, h) = (
-                    (placement.page_width / s) as f32,
-                    (placement.page_height / s) as f32,
-                );
+                let [x, y, w, h] = placement.page_in_canvas().map(|v| v as f32);
                 raw.extend(ops(|c| {
                     c.set_parameters(Name(alpha_name(255).as_bytes()));
                     colours.fill(c, style.paper);

@@ -275,13 +275,7 @@ fn page_rect(w: u32, h: u32, placement: &Placement) -> [f64; 4] {
     if !placement.physical || (placement.left == 0.0 && placement.top == 0.0) {
         return [0.0, 0.0, w.into(), h.into()];
     }
-    let px = |mm: f64| mm / placement.mm_per_px;
-    [
-        px(-placement.left),
-        px(-placement.top),
-        px(placement.page_width),
-        px(placement.page_height),
-    ]
+    placement.page_in_canvas()
 }
 
 /// The root viewBox: [`page_rect`], so that user units stay canvas pixels
