@@ -65,9 +65,22 @@ fn options_the_format_does_not_use_are_warned_about() {
         );
     }
     let pdf = dir.path().join("d.pdf");
-    let r = fewlines(&["image", s(&disk), "-o", s(&pdf), "--scale", "2", "--cmyk"]);
+    let r = fewlines(&[
+        "image",
+        s(&disk),
+        "-o",
+        s(&pdf),
+        "--scale",
+        "2",
+        "--cmyk",
+        "--editable-strokes",
+    ]);
     assert!(r.status.success());
     let err = stderr(&r);
     assert!(err.contains("--scale applies to PNG only"), "{err}");
+    assert!(
+        err.contains("--editable-strokes applies to SVG only"),
+        "{err}"
+    );
     assert!(!err.contains("--cmyk"), "--cmyk applies to a PDF: {err}");
 }

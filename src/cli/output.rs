@@ -38,6 +38,11 @@ pub struct OutputArgs {
     /// inch without --page/--width).
     #[arg(long, value_name = "DPI")]
     pub dpi: Option<f64>,
+    /// SVG: each stroke also as an Inkscape Power Stroke, so that its width
+    /// and centre line can be edited in Inkscape (other programs draw the
+    /// same outline as without it).
+    #[arg(long)]
+    pub editable_strokes: bool,
     /// Print pen-down and pen-up lengths (plotter mode) to stderr.
     #[arg(long)]
     pub pen_stats: bool,
@@ -61,6 +66,7 @@ impl OutputArgs {
         }
         o.cmyk |= self.cmyk;
         o.plotter |= self.plotter;
+        o.editable_strokes |= self.editable_strokes;
         if self.scale.is_some() || self.dpi.is_some() {
             o.scale = self.scale;
             o.dpi = self.dpi;
@@ -84,6 +90,11 @@ impl OutputArgs {
             "PNG",
         );
         unused(self.dpi.is_some() && format != Format::Png, "--dpi", "PNG");
+        unused(
+            self.editable_strokes && format != Format::Svg,
+            "--editable-strokes",
+            "SVG",
+        );
         unused(
             self.margin.is_some() && self.page.is_none(),
             "--margin",

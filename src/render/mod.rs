@@ -2,6 +2,7 @@
 //! all in a [`Style`] and at a physical size. The format follows the output
 //! file's extension.
 
+pub mod editable;
 pub mod page;
 pub mod pdf;
 pub mod plot;
@@ -67,6 +68,8 @@ pub struct OutputOptions {
     pub scale: Option<f64>,
     /// PNG resolution in dots per inch of the physical size (`--dpi`).
     pub dpi: Option<f64>,
+    /// SVG strokes also as Inkscape Power Strokes (`--editable-strokes`).
+    pub editable_strokes: bool,
 }
 
 impl OutputOptions {
@@ -91,6 +94,7 @@ impl OutputOptions {
             plotter: settings.plotter,
             scale: settings.scale,
             dpi: settings.dpi,
+            editable_strokes: settings.editable_strokes,
         })
     }
 
@@ -182,6 +186,7 @@ pub fn encode_parts(
             &marks,
             plan.as_ref(),
             &placement,
+            options.editable_strokes,
         )
         .into_bytes(),
         Format::Pdf => pdf::write(drawing, parts, &marks, plan.as_ref(), &placement, options)?,

@@ -35,6 +35,10 @@ pub struct OutputSettings {
     /// PNG resolution in dots per inch of the physical size. Excludes `scale`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dpi: Option<f64>,
+    /// SVG strokes also as Inkscape Power Stroke path effects, so that
+    /// their width and centre line stay editable in Inkscape.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub editable_strokes: bool,
 }
 
 impl Default for OutputSettings {
@@ -48,6 +52,7 @@ impl Default for OutputSettings {
             plotter: false,
             scale: None,
             dpi: None,
+            editable_strokes: false,
         }
     }
 }

@@ -3,9 +3,11 @@
 //! JSON in `<metadata>`, and the viewBox on the input's pixel grid. The
 //! names come from [`crate::vocabulary`].
 
+use super::editable;
 use super::page::Placement;
 use super::plot::Plan;
 use super::raster::PAPER_SHADE;
+use crate::style::power::PowerStroke;
 use crate::style::{hex, outline, resolve, Mark, Style};
 use crate::vocabulary::{self as names, Layer, NAMESPACES};
 use crate::{Drawing, LineKind, PartLayers, SourceImage, Stroke};
@@ -36,12 +38,21 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
     let plan = style
         .plotter()
         .then(|| super::plot::plan(drawing, &marks, super::plot::JOIN_TOLERANCE));
-    write(drawing, None, style, &marks, plan.as_ref(), &placement)
+    write(
+        drawing,
+        None,
+        style,
+        &marks,
+        plan.as_ref(),
+        &placement,
+        false,
+    )
 }
 
 /// Renders `drawing` with resolved `marks` (and a pen `plan` in plotter
 /// mode) on `placement`'s page; with `parts`, each part's strokes form a
-/// sub-layer of `lines`, `hidden` and `centerlines`.
+/// sub-layer of `lines`, `hidden` and `centerlines`. With `editable`, each
+/// solid mark also carries an Inkscape Power Stroke ([`super::editable`]).
 pub fn write(
     drawing: &Drawing,
     parts: Option<&PartLayers>,
@@ -49,6 +60,7 @@ pub fn write(
     marks: &[Vec<Mark>],
     plan: Option<&Plan>,
     placement: &Placement,
+    editable: bool,
 ) -> String {
     let (w, h) = (drawing.width, drawing.height);
     let mut s = String::with_capacity(4096 + drawing.strokes.len() * 400);
@@ -78,6 +90,42 @@ pub fn write(
         names::PROVENANCE_ID,
         escape(&provenance)
     );
+    let ids = stroke_ids(drawing);
+    let mark_id = |k: usize, m: &Mark| {
+        if m.pass == 0 {
+            ids[k].clone()
+        } else {
+            format!("{}-p{}", ids[k], m.pass + 1)
+        }
+    };
+    // Each mark's outline, and with `editable` its power stroke.
+    let outlines: Vec<Vec<(String, Option<PowerStroke>)>> = marks
+        .par_iter()
+        .map(|ms| {
+            ms.iter()
+                .map(|m| {
+                    if plan.is_some() && drawing.strokes[m.stroke].visible {
+                        return (String::new(), None);
+                    }
+                    let power = if editable { editable::of_mark(m) } else { None };
+                    (path_data(&mark_outline(m)), power)
+                })
+                .collect()
+        })
+        .collect();
+    if outlines.iter().flatten().any(|(_, p)| p.is_some()) {
+        let _ = writeln!(s, "<defs id=\"{}\">", editable::DEFS_ID);
+        for (k, ms) in marks.iter().enumerate() {
+            for (m, (_, power)) in ms.iter().zip(&outlines[k]) {
+                if let Some(p) = power {
+                    s.push_str(&editable::effect_element(&mark_id(k, m), p));
+                    s.push('\n');
+                }
+            }
+        }
+        s.push_str("</defs>\n");
+    }
+
     let page = page_rect(w, h, placement);
     let grain = grain_defs(&mut s, style, page, plan.is_none());
     paper_layer(&mut s, style, page, grain);
@@ -110,21 +158,6 @@ pub fn write(
     }
     s.push_str("</g>\n");
 
-    let ids = stroke_ids(drawing);
-    let outlines: Vec<Vec<String>> = marks
-        .par_iter()
-        .map(|ms| {
-            ms.iter()
-                .map(|m| {
-                    if plan.is_some() && drawing.strokes[m.stroke].visible {
-                        return String::new();
-                    }
-                    path_data(&mark_outline(m))
-                })
-                .collect()
-        })
-        .collect();
-
     for (layer, visible) in [(Layer::Lines, true), (Layer::Hidden, false)] {
         let label = layer.label();
         if !visible && drawing.strokes.iter().all(|st| st.visible) {
@@ -150,18 +183,17 @@ pub fn write(
                 let _ = writeln!(s, "<g id=\"{prefix}-{name}\" inkscape:label=\"{name}\">");
                 for k in members {
                     let st = &drawing.strokes[k];
-                    for (m, d) in marks[k].iter().zip(&outlines[k]) {
-                        let id = if m.pass == 0 {
-                            ids[k].clone()
-                        } else {
-                            format!("{}-p{}", ids[k], m.pass + 1)
-                        };
+                    for (m, (d, power)) in marks[k].iter().zip(&outlines[k]) {
+                        let id = mark_id(k, m);
                         let _ = write!(
                             s,
                             "<path id=\"{id}\" d=\"{d}\" fill=\"{}\" fill-opacity=\"{}\"",
                             hex(m.colour),
                             num(m.opacity * texture)
                         );
+                        if let Some(p) = power {
+                            s.push_str(&editable::path_attributes(&id, p));
+                        }
                         if m.pass == 0 {
                             attributes(&mut s, st);
                         }

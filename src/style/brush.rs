@@ -27,14 +27,17 @@ impl Default for Brush {
 }
 
 /// The centre line as cubic segments with cumulative arc lengths.
-struct Centre {
-    cubics: Vec<CubicBez>,
+pub(super) struct Centre {
+    /// The segments that have a length, lines and quadratics raised.
+    pub(super) cubics: Vec<CubicBez>,
     starts: Vec<f64>,
     length: f64,
 }
 
 impl Centre {
-    fn new(curve: &BezPath) -> Option<Centre> {
+    /// `curve`'s segments as cubics, dropping those of no length; `None`
+    /// when nothing of any length is left.
+    pub(super) fn new(curve: &BezPath) -> Option<Centre> {
         let cubics: Vec<CubicBez> = curve
             .segments()
             .map(|s| match s {
@@ -78,6 +81,39 @@ impl Centre {
         let (k, tt) = self.locate(t);
         let end = self.starts.get(k + 1).copied().unwrap_or(self.length);
         (self.starts[k] + tt * (end - self.starts[k])) / self.length
+    }
+
+    /// The half-width at global parameter t ∈ [0, 1] of a stroke of full
+    /// `width` along this centre: `profile` times the brush's taper, which
+    /// eases each end of an open stroke to a point.
+    pub(super) fn half_width<'a>(
+        &'a self,
+        width: f64,
+        profile: &'a [f32],
+        closed: bool,
+        brush: &Brush,
+    ) -> impl Fn(f64) -> f64 + 'a {
+        let taper_len = if closed {
+            0.0
+        } else {
+            (brush.taper * self.length).min(brush.max_taper_widths * width)
+        };
+        let taper_frac = taper_len / self.length;
+        move |t: f64| {
+            let mut hw = 0.5 * width * profile_at(profile, t);
+            if taper_frac > 0.0 {
+                let s = self.fraction(t);
+                let x = (s.min(1.0 - s) / taper_frac).clamp(0.0, 1.0);
+                hw *= 1.0 - (1.0 - x) * (1.0 - x);
+            }
+            hw
+        }
+    }
+
+    /// Whether a stroke along this centre tapers to points (else its open
+    /// ends are round).
+    pub(super) fn tapers(&self, width: f64, closed: bool, brush: &Brush) -> bool {
+        !closed && (brush.taper * self.length).min(brush.max_taper_widths * width) > 0.0
     }
 }
 
@@ -162,21 +198,8 @@ pub fn outline(
     let Some(centre) = Centre::new(curve) else {
         return BezPath::new();
     };
-    let taper_len = if closed {
-        0.0
-    } else {
-        (brush.taper * centre.length).min(brush.max_taper_widths * width)
-    };
-    let taper_frac = taper_len / centre.length;
-    let half_width = |t: f64| -> f64 {
-        let mut hw = 0.5 * width * profile_at(profile, t);
-        if taper_frac > 0.0 {
-            let s = centre.fraction(t);
-            let x = (s.min(1.0 - s) / taper_frac).clamp(0.0, 1.0);
-            hw *= 1.0 - (1.0 - x) * (1.0 - x);
-        }
-        hw
-    };
+    let half_width = centre.half_width(width, profile, closed, brush);
+    let tapered = centre.tapers(width, closed, brush);
     let n = centre.cubics.len() as f64;
     // A twentieth of the width (plus 1/50 px): below what a reader sees
     // at the stroke's own scale, and half the nodes of a tenth of that.
@@ -199,7 +222,7 @@ pub fn outline(
     let start = centre.cubics[0].p0;
     let end = centre.cubics[centre.cubics.len() - 1].p3;
     out.extend(left.elements().iter().copied());
-    if taper_frac == 0.0 {
+    if !tapered {
         round_cap(&mut out, end, left_end(&left), half_width(1.0));
     }
     let reversed = right.reverse_subpaths();
@@ -209,7 +232,7 @@ pub fn outline(
             other => out.push(*other),
         }
     }
-    if taper_frac == 0.0 {
+    if !tapered {
         round_cap(&mut out, start, left_end(&reversed), half_width(0.0));
     }
     out.close_path();

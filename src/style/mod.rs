@@ -4,6 +4,7 @@
 
 pub mod brush;
 pub mod pathops;
+pub mod power;
 pub mod presets;
 pub mod resolve;
 pub mod spec;

@@ -53,7 +53,7 @@ pub fn tool(name: &str) -> Option<PathBuf> {
     if found.is_none() {
         assert!(
             std::env::var_os("FEWLINES_REQUIRE_TOOLS").is_none(),
-            "{name} is required (FEWLINES_REQUIRE_TOOLS is set): apt-get install qpdf poppler-utils"
+            "{name} is required (FEWLINES_REQUIRE_TOOLS is set): .ci/run installs it"
         );
         eprintln!("skipping: {name} is not installed");
     }
