@@ -49,6 +49,7 @@ fn benches(c: &mut Criterion) {
                 link::link(
                     stages.ridges,
                     &stages.fields.likelihood,
+                    None,
                     &opts.link_params(),
                 )
             })

@@ -39,6 +39,9 @@ fn draw(path: &Path, out: &Path) {
     if std::env::var_os("FL_FOCUS").is_some() {
         opts.focus.1 = 2.0;
     }
+    if let Some(bh) = std::env::var("FL_BH").ok().and_then(|v| v.parse().ok()) {
+        opts.focus.1 = bh;
+    }
     if std::env::var_os("FL_LUMINANCE").is_some() {
         opts.gradient = GradientKind::Luminance;
     }

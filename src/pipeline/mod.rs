@@ -83,6 +83,8 @@ struct FieldsOut {
     gradient: Gradient,
     fields: Fields,
     gpu_ridges: Option<(f32, Ridges)>,
+    /// The guidance weight w_i of every pixel, under guidance.
+    guided: Option<Vec<f32>>,
 }
 
 /// A staged run of the image pipeline over one image (see the module docs).
@@ -287,6 +289,7 @@ impl ImagePipeline {
                     gradient: out.gradient,
                     fields,
                     gpu_ridges: ridge_low.zip(out.ridges),
+                    guided: guide.map(|g| g.weight),
                 }
             }
             None => {
@@ -300,6 +303,7 @@ impl ImagePipeline {
                     gradient,
                     fields,
                     gpu_ridges: None,
+                    guided: guide.map(|g| g.weight),
                 }
             }
         };
@@ -337,7 +341,13 @@ impl ImagePipeline {
         if self.linked.as_ref().is_some_and(|(k, _)| *k == key) {
             return;
         }
-        let linked = stages::link(ridges, &f.fields, &self.options);
+        let linked = stages::link(
+            ridges,
+            &f.fields,
+            &self.planes,
+            f.guided.as_deref(),
+            &self.options,
+        );
         self.linked = Some((key, linked));
         self.strokes = None;
         self.runs.linking += 1;

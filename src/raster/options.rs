@@ -75,7 +75,9 @@ pub struct ImageOptions {
     /// `fields::FEATURE_SCALE_GAIN`).
     pub detail: (f32, f32),
     /// (b_l, b_h): below b_l a stroke is opaque, at b_h transparent (§5.3;
-    /// 0.2, 0.6).
+    /// 0.2, 0.8: the b_l, b_h of the paper's Fig. 12; its usual b_h of
+    /// 0.5–0.7 removes the out-of-focus outlines people also draw, see
+    /// BENCHMARKS.md).
     pub focus: (f32, f32),
     /// Stroke width in pixels at f_l and at f_h (0.6, 2.5).
     pub line_width: (f32, f32),
@@ -111,7 +113,7 @@ impl Default for ImageOptions {
             ridge_low: 0.0,
             min_length: 12.0,
             detail: (0.4, 0.7),
-            focus: (0.2, 0.6),
+            focus: (0.2, 0.8),
             line_width: (0.6, 2.5),
             keep_details: false,
             linking: Linking::Contour,

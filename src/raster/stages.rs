@@ -66,9 +66,23 @@ pub fn link_key(opts: &ImageOptions) -> LinkKey {
 }
 
 /// The linking stage ([`super::link`]): contour chains kept by salience, or
-/// the paper's clusters (§4.2.1) with one path each (§4.2.2).
-pub fn link(ridges: &Ridges, fields: &Fields, opts: &ImageOptions) -> Linked {
-    link::link(ridges, &fields.likelihood, &link_key(opts))
+/// the paper's clusters (§4.2.1) with one path each (§4.2.2). Salience
+/// weighs each stroke by the side contrast of `planes` (CIELAB where they
+/// hold it) around it ([`link::sides`]), except where `guided` (the
+/// guidance weights) is positive.
+pub fn link(
+    ridges: &Ridges,
+    fields: &Fields,
+    planes: &Planes,
+    guided: Option<&[f32]>,
+    opts: &ImageOptions,
+) -> Linked {
+    let colour: Vec<&[f32]> = match &planes.lab {
+        Some(lab) => lab.iter().map(Vec::as_slice).collect(),
+        None => vec![planes.luminance.as_slice()],
+    };
+    let sides = link::sides::side_factors(ridges, &colour, opts.small_kernel, guided);
+    link::link(ridges, &fields.likelihood, Some(&sides), &link_key(opts))
 }
 
 /// What stroke selection depends on besides the paths, ridges and fields.

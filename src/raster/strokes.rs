@@ -152,8 +152,9 @@ mod tests {
     #[test]
     fn opacity_falls_with_blurriness() {
         let p = StrokeParams::default();
-        assert_eq!(stroke_opacity(0.1, &p), 1.0);
-        assert_eq!(stroke_opacity(0.7, &p), 0.0);
-        assert!((stroke_opacity(0.4, &p) - 0.5).abs() < 1e-6);
+        assert_eq!(stroke_opacity(p.focus_low - 0.05, &p), 1.0);
+        assert_eq!(stroke_opacity(p.focus_high + 0.05, &p), 0.0);
+        let mid = 0.5 * (p.focus_low + p.focus_high);
+        assert!((stroke_opacity(mid, &p) - 0.5).abs() < 1e-6);
     }
 }

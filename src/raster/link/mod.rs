@@ -12,6 +12,7 @@
 
 pub mod join;
 pub mod salience;
+pub mod sides;
 pub mod trace;
 
 use super::cluster::{cluster_ridges, Cluster, ClusterParams};
@@ -95,9 +96,14 @@ pub struct Linked {
 }
 
 /// Links the ridge pixels of `likelihood` into pixel paths.
-pub fn link(ridges: &Ridges, likelihood: &[f32], params: &LinkParams) -> Linked {
+pub fn link(
+    ridges: &Ridges,
+    likelihood: &[f32],
+    sides: Option<&[f32]>,
+    params: &LinkParams,
+) -> Linked {
     let surround = salience::surround(ridges, likelihood, params.bridge);
-    let salience_of = |p: &PixelPath| salience::salience(&p.pixels, likelihood, &surround);
+    let salience_of = |p: &PixelPath| salience::salience(&p.pixels, likelihood, &surround, sides);
     match params.linking {
         Linking::Contour => {
             let trace = TraceParams {

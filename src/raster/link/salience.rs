@@ -9,10 +9,12 @@
 //! square of radius [`SURROUND_RADIUS`]·h_b around it (non-ridge pixels
 //! count as 0), and a stroke's salience is
 //!
-//! S = G · max(0, mean L − W · mean surround) · (1 − exp(−length / λ))
+//! S = G · max(0, mean L − W · mean surround) · (1 − exp(−length / λ)) · mean σ
 //!
-//! with W = [`SURROUND_WEIGHT`], λ = [`SALIENCE_LENGTH`] and
-//! G = [`SALIENCE_GAIN`]. The surround includes the stroke itself; a lone
+//! with W = [`SURROUND_WEIGHT`], λ = [`SALIENCE_LENGTH`],
+//! G = [`SALIENCE_GAIN`] and σ the side factor of each pixel, how much the
+//! picture differs on the stroke's two sides ([`super::sides`]; 1 when no
+//! factors are given). The surround includes the stroke itself; a lone
 //! straight contour covers 2r + 1 of the (2r + 1)² pixels of its square, so
 //! its own share costs it W/(2r + 1) ≈ 14 % of its likelihood, the same
 //! for every lone contour. On the first 25 BSDS500 validation photographs
@@ -79,7 +81,12 @@ pub fn surround(ridges: &Ridges, likelihood: &[f32], large_kernel: f32) -> Vec<f
 /// less [`SURROUND_WEIGHT`] times its mean surround, times its length
 /// factor, times [`SALIENCE_GAIN`]. 0 for an empty stroke or one no
 /// stronger than its surround.
-pub fn salience(pixels: &[usize], likelihood: &[f32], surround: &[f32]) -> f32 {
+pub fn salience(
+    pixels: &[usize],
+    likelihood: &[f32],
+    surround: &[f32],
+    sides: Option<&[f32]>,
+) -> f32 {
     if pixels.is_empty() {
         return 0.0;
     }
@@ -87,7 +94,8 @@ pub fn salience(pixels: &[usize], likelihood: &[f32], surround: &[f32]) -> f32 {
     let mean = pixels.iter().map(|&i| likelihood[i]).sum::<f32>() / n;
     let around = pixels.iter().map(|&i| surround[i]).sum::<f32>() / n;
     let contrast = (mean - SURROUND_WEIGHT * around).max(0.0);
-    SALIENCE_GAIN * contrast * (1.0 - (-n / SALIENCE_LENGTH).exp())
+    let side = sides.map_or(1.0, |f| pixels.iter().map(|&i| f[i]).sum::<f32>() / n);
+    SALIENCE_GAIN * contrast * (1.0 - (-n / SALIENCE_LENGTH).exp()) * side
 }
 
 #[cfg(test)]
@@ -115,10 +123,10 @@ mod tests {
         let quiet = vec![0.0; 100];
         let long: Vec<usize> = (0..60).collect();
         let short: Vec<usize> = (0..8).collect();
-        assert!(salience(&long, &strong, &quiet) > salience(&long, &weak, &quiet));
-        assert!(salience(&long, &strong, &quiet) > salience(&short, &strong, &quiet));
-        assert!(salience(&long, &strong, &quiet) < SALIENCE_GAIN * 0.8);
-        assert_eq!(salience(&[], &strong, &quiet), 0.0);
+        assert!(salience(&long, &strong, &quiet, None) > salience(&long, &weak, &quiet, None));
+        assert!(salience(&long, &strong, &quiet, None) > salience(&short, &strong, &quiet, None));
+        assert!(salience(&long, &strong, &quiet, None) < SALIENCE_GAIN * 0.8);
+        assert_eq!(salience(&[], &strong, &quiet, None), 0.0);
     }
 
     #[test]
@@ -128,9 +136,24 @@ mod tests {
         let quiet = vec![0.0; 100];
         let busy = vec![0.1; 100];
         let texture = vec![0.2; 100];
-        let alone = salience(&line, &l, &quiet);
-        assert!(salience(&line, &l, &busy) < alone);
-        assert_eq!(salience(&line, &l, &texture), 0.0);
+        let alone = salience(&line, &l, &quiet, None);
+        assert!(salience(&line, &l, &busy, None) < alone);
+        assert_eq!(salience(&line, &l, &texture, None), 0.0);
+    }
+
+    #[test]
+    fn side_factors_scale_salience_by_their_mean_over_the_stroke() {
+        let l = vec![0.5; 100];
+        let quiet = vec![0.0; 100];
+        let line: Vec<usize> = (0..60).collect();
+        let plain = salience(&line, &l, &quiet, None);
+        let even = vec![1.0; 100];
+        assert_eq!(salience(&line, &l, &quiet, Some(&even)), plain);
+        // Half the stroke at factor 2, half at 0: a mean of 1.
+        let halves: Vec<f32> = (0..100).map(|i| if i < 30 { 2.0 } else { 0.0 }).collect();
+        assert!((salience(&line, &l, &quiet, Some(&halves)) - plain).abs() < 1e-6);
+        let texture = vec![0.25; 100];
+        assert!((salience(&line, &l, &quiet, Some(&texture)) - 0.25 * plain).abs() < 1e-6);
     }
 
     #[test]

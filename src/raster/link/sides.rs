@@ -1,0 +1,223 @@
+//! Side contrast: how different the picture is on the two sides of a
+//! ridge, a little way off it. An object's outline separates two regions
+//! of different colour; a ridge inside a texture (grass, fur, foliage,
+//! water) has the same texture on both sides, so its sides, each averaged
+//! over a square of a few pixels, look alike. The image paper leaves "a
+//! texture analysis procedure" for strongly textured backgrounds to future
+//! work (§9); this is the simple one salience uses (docs/ARCHITECTURE.md,
+//! "Salience").
+//!
+//! A thin line (a wire, a pencil line, a letter's stroke) has the same
+//! colour on both sides but differs from both in the middle, so the
+//! contrast of a ridge pixel is the larger of the edge term |A − B| and
+//! the line term min(|C − A|, |C − B|), with A and B the side means and C
+//! the mean of the 3×3 pixels on the ridge.
+
+use super::super::ridge::Ridges;
+
+/// Half-size of the square averaged on each side, in units of h_d.
+pub const SIDE_RADIUS: f32 = 2.0;
+
+/// Gap between the ridge and the near edge of each side's square, in units
+/// of h_d: with h_d = 3, the squares span 7.5–19.5 px from the ridge,
+/// beyond the blur of the edge itself and wide enough to average a
+/// texture's period.
+pub const SIDE_GAP: f32 = 2.5;
+
+/// C₀: the contrast (Euclidean distance in CIELAB / 100, so 0.15 is
+/// ΔE = 15) at which a stroke's side factor is 1.
+pub const SIDE_CONTRAST_SCALE: f32 = 0.15;
+
+/// The largest side factor: a stroke of very high contrast counts at most
+/// twice its likelihood-based salience.
+pub const SIDE_FACTOR_CAP: f32 = 2.0;
+
+/// Summed-area tables of some image planes, for box means in O(1).
+pub struct BoxMeans {
+    width: usize,
+    height: usize,
+    tables: Vec<Vec<f64>>,
+}
+
+impl BoxMeans {
+    /// The tables of `planes`, each `width` × `height`.
+    pub fn new(planes: &[&[f32]], width: usize, height: usize) -> BoxMeans {
+        let stride = width + 1;
+        let tables = planes
+            .iter()
+            .map(|plane| {
+                let mut table = vec![0.0f64; stride * (height + 1)];
+                for y in 0..height {
+                    let mut row = 0.0f64;
+                    for x in 0..width {
+                        row += f64::from(plane[y * width + x]);
+                        table[(y + 1) * stride + x + 1] = table[y * stride + x + 1] + row;
+                    }
+                }
+                table
+            })
+            .collect();
+        BoxMeans {
+            width,
+            height,
+            tables,
+        }
+    }
+
+    /// Writes into `out` the mean of each plane over the square of
+    /// half-size `r` (rounded) around the pixel nearest (x, y), clipped to
+    /// the image; false (and `out` untouched) when nothing of the square is
+    /// inside.
+    pub fn mean(&self, x: f32, y: f32, r: f32, out: &mut [f64]) -> bool {
+        let half = r.round();
+        let clip = |v: f32, n: usize| (v.max(0.0) as usize).min(n);
+        let (cx, cy) = (x.round(), y.round());
+        let (x0, x1) = (
+            clip(cx - half, self.width),
+            clip(cx + half + 1.0, self.width),
+        );
+        let (y0, y1) = (
+            clip(cy - half, self.height),
+            clip(cy + half + 1.0, self.height),
+        );
+        if x1 <= x0 || y1 <= y0 {
+            return false;
+        }
+        let stride = self.width + 1;
+        let area = ((x1 - x0) * (y1 - y0)) as f64;
+        for (o, t) in out.iter_mut().zip(&self.tables) {
+            *o = (t[y1 * stride + x1] - t[y0 * stride + x1] - t[y1 * stride + x0]
+                + t[y0 * stride + x0])
+                / area;
+        }
+        true
+    }
+}
+
+fn distance(u: &[f64], v: &[f64]) -> f64 {
+    u.iter()
+        .zip(v)
+        .map(|(p, q)| (p - q) * (p - q))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// The side factor of every ridge pixel (0 elsewhere): its contrast (see
+/// the module) over [`SIDE_CONTRAST_SCALE`], at most [`SIDE_FACTOR_CAP`].
+/// `planes` are the image's colour planes (CIELAB / 100, or luminance);
+/// where `guided` (the guidance weight w_i of eq. (12)) is positive the
+/// factor is the cap, so that a line the user asked for is never judged
+/// texture.
+pub fn side_factors(
+    ridges: &Ridges,
+    planes: &[&[f32]],
+    small_kernel: f32,
+    guided: Option<&[f32]>,
+) -> Vec<f32> {
+    let (w, h) = (ridges.width, ridges.height);
+    let means = BoxMeans::new(planes, w, h);
+    let r = (SIDE_RADIUS * small_kernel).max(1.0);
+    let d = SIDE_GAP * small_kernel + r;
+    let (mut a, mut b, mut c) = (
+        vec![0.0f64; planes.len()],
+        vec![0.0f64; planes.len()],
+        vec![0.0f64; planes.len()],
+    );
+    (0..w * h)
+        .map(|i| {
+            if !ridges.is_ridge[i] {
+                return 0.0;
+            }
+            if guided.is_some_and(|g| g[i] > 0.0) {
+                return SIDE_FACTOR_CAP;
+            }
+            let [nx, ny] = ridges.normal[i];
+            let (x, y) = ((i % w) as f32, (i / w) as f32);
+            // Whole-pixel offsets, so that the two squares are symmetric.
+            let (ox, oy) = ((d * nx).round(), (d * ny).round());
+            if !means.mean(x + ox, y + oy, r, &mut a)
+                || !means.mean(x - ox, y - oy, r, &mut b)
+                || !means.mean(x, y, 1.0, &mut c)
+            {
+                return 0.0;
+            }
+            let edge = distance(&a, &b);
+            let line = distance(&c, &a).min(distance(&c, &b));
+            (edge.max(line) as f32 / SIDE_CONTRAST_SCALE).min(SIDE_FACTOR_CAP)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ridge along the column x = 16 of a 32×32 image, normal (1, 0).
+    fn column_ridge() -> Ridges {
+        let (w, h) = (32, 32);
+        let mut is_ridge = vec![false; w * h];
+        let mut normal = vec![[0.0, 0.0]; w * h];
+        for y in 0..h {
+            is_ridge[y * w + 16] = true;
+            normal[y * w + 16] = [1.0, 0.0];
+        }
+        Ridges {
+            width: w,
+            height: h,
+            is_ridge,
+            normal,
+            offset: vec![0.0; w * h],
+        }
+    }
+
+    fn factor_at_middle(plane: &[f32], guided: Option<&[f32]>) -> f32 {
+        side_factors(&column_ridge(), &[plane], 1.0, guided)[16 * 32 + 16]
+    }
+
+    #[test]
+    fn an_edge_between_two_regions_has_contrast_and_a_texture_has_none() {
+        // A step from 0.2 to 0.5 at x = 16: contrast 0.3, factor 2 (capped).
+        let step: Vec<f32> = (0..32 * 32)
+            .map(|i| if i % 32 < 16 { 0.2 } else { 0.5 })
+            .collect();
+        assert_eq!(factor_at_middle(&step, None), SIDE_FACTOR_CAP);
+        // A weak step, 0.06: factor 0.4.
+        let weak: Vec<f32> = (0..32 * 32)
+            .map(|i| if i % 32 < 16 { 0.2 } else { 0.26 })
+            .collect();
+        assert!((factor_at_middle(&weak, None) - 0.4).abs() < 1e-3);
+        // Stripes of period 2 (contrast 0.6) with the ridge on one: the
+        // sides alike, the middle's 3×3 mean near theirs.
+        let stripes: Vec<f32> = (0..32 * 32)
+            .map(|i| if i % 2 == 0 { 0.2 } else { 0.8 })
+            .collect();
+        assert!(factor_at_middle(&stripes, None) < 0.5);
+        let flat = vec![0.4f32; 32 * 32];
+        assert_eq!(factor_at_middle(&flat, None), 0.0);
+        // Off the ridge there is no factor at all.
+        assert_eq!(side_factors(&column_ridge(), &[&step], 1.0, None)[3], 0.0);
+    }
+
+    #[test]
+    fn a_thin_line_counts_by_its_difference_from_both_sides() {
+        // A dark line 3 px wide on a light ground: the sides agree, the
+        // middle differs from both by 0.6.
+        let line: Vec<f32> = (0..32 * 32)
+            .map(|i| {
+                if (15..=17).contains(&(i % 32)) {
+                    0.2
+                } else {
+                    0.8
+                }
+            })
+            .collect();
+        assert_eq!(factor_at_middle(&line, None), SIDE_FACTOR_CAP);
+    }
+
+    #[test]
+    fn guidance_lifts_the_factor_to_the_cap() {
+        let flat = vec![0.4f32; 32 * 32];
+        let guided = vec![0.5f32; 32 * 32];
+        assert_eq!(factor_at_middle(&flat, Some(&guided)), SIDE_FACTOR_CAP);
+    }
+}
