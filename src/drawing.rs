@@ -22,17 +22,21 @@ pub enum LineKind {
     Cap,
     /// Mesh edge whose two vertices are both concave.
     Pit,
+    /// Zero of the radial curvature on front faces, curving away from the
+    /// viewer (DeCarlo et al. 2003; docs/ARCHITECTURE.md, "Mesh curvature").
+    Suggestive,
 }
 
 impl LineKind {
     /// Every kind, in layer order.
-    pub const ALL: [LineKind; 6] = [
+    pub const ALL: [LineKind; 7] = [
         LineKind::Image,
         LineKind::Silhouette,
         LineKind::Boundary,
         LineKind::Crease,
         LineKind::Cap,
         LineKind::Pit,
+        LineKind::Suggestive,
     ];
 
     /// The lower-case name used for SVG group labels and ids.
@@ -44,6 +48,7 @@ impl LineKind {
             LineKind::Crease => "crease",
             LineKind::Cap => "cap",
             LineKind::Pit => "pit",
+            LineKind::Suggestive => "suggestive",
         }
     }
 }

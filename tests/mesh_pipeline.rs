@@ -4,7 +4,7 @@
 mod common;
 
 use fewlines::mesh::{
-    analyse, draw_mesh, load, Analysis, Estimator, GraphKind, MeshOptions, TriMesh, View,
+    analyse, draw_mesh, load, Analysis, Estimator, GraphKind, MeshOptions, Threshold, TriMesh, View,
 };
 use fewlines::{Drawing, LineKind};
 use kurbo::{ParamCurve, Point};
@@ -69,12 +69,12 @@ fn cube_along_a_body_diagonal_has_a_hexagonal_outline_and_three_creases() {
 #[test]
 fn uv_sphere_outline_is_one_closed_chain_without_creases_and_all_convex() {
     let m = mesh("uvsphere-blender.obj");
-    for est in [Estimator::Turk, Estimator::Nomura] {
+    for est in [Estimator::Turk, Estimator::Nomura, Estimator::Tensor] {
         let opts = MeshOptions {
             crease: (45.0, 180.0),
             curvature: est,
-            cap_threshold: 0.5,
-            pit_threshold: 0.5,
+            cap_threshold: Threshold::Value(0.5),
+            pit_threshold: Threshold::Value(0.5),
             ..MeshOptions::default()
         };
         let a = analyse(&m, &opts).unwrap();
@@ -103,8 +103,8 @@ fn pit_radii(name: &str, est: Estimator, tau: f32) -> Vec<f32> {
     let opts = MeshOptions {
         view: view(0.0, 50.0),
         curvature: est,
-        cap_threshold: tau,
-        pit_threshold: tau,
+        cap_threshold: Threshold::Value(tau),
+        pit_threshold: Threshold::Value(tau),
         ..MeshOptions::default()
     };
     let a = analyse(&m, &opts).unwrap();
@@ -136,9 +136,12 @@ fn directed_chaining_gives_more_and_shorter_chains() {
     let m = mesh("bunny-npm.obj");
     for seed in 0..3 {
         let run = |graph| {
+            // Unpruned, so that both graphs' chains cover the same edges.
             let opts = MeshOptions {
                 graph,
                 seed,
+                prune_length: 0.0,
+                prune_strength: 0.0,
                 ..MeshOptions::default()
             };
             let a = analyse(&m, &opts).unwrap();
@@ -300,5 +303,5 @@ fn the_drawing_carries_source_render_and_provenance() {
         assert!(s.profile.iter().all(|&x| (0.25..=1.0).contains(&x)));
         assert_eq!(s.opacity, 1.0);
     }
-    assert_eq!(r.stats.len(), 5);
+    assert_eq!(r.stats.len(), 6);
 }

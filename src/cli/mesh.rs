@@ -1,7 +1,9 @@
 //! `fewlines mesh IN.obj -o OUT.svg`: a suggestive line drawing of a
 //! triangle mesh (mesh paper, "A Few Good Lines").
 
-use fewlines::mesh::{draw_mesh, Estimator, GraphKind, MeshOptions, ModelScale, Units, MESH_KINDS};
+use fewlines::mesh::{
+    draw_mesh, Estimator, GraphKind, MeshOptions, ModelScale, Threshold, Units, MESH_KINDS,
+};
 use fewlines::render::PhysicalSize;
 use fewlines::LineKind;
 use std::path::PathBuf;
@@ -36,24 +38,44 @@ pub struct MeshArgs {
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
     /// Feature types to draw (§3.1), comma-separated: silhouette, boundary,
-    /// crease, cap, pit, or all.
+    /// crease, cap, pit, suggestive (DeCarlo et al.'s suggestive contours),
+    /// or all.
     #[arg(long, value_name = "LIST", value_parser = parse_features)]
     pub features: Option<FeatureList>,
     /// Crease angle range (min, max) in degrees between the normals of two
     /// front faces (§3.1: 0 ≤ min ≤ θ ≤ max ≤ 180).
     #[arg(long, value_name = "MIN,MAX", value_parser = parse_pair)]
     pub crease: Option<(f64, f64)>,
-    /// Curvature estimator w_i (§3.1): turk = Turk's maximum curvature (m1),
-    /// nomura = cotangent mean curvature after Nomura & Hamada (m2).
+    /// Curvature estimator w_i (§3.1): tensor = principal curvatures from
+    /// curvature tensors (Rusinkiewicz 2004; caps and pits on elliptic
+    /// regions only), turk = Turk's maximum curvature (m1), nomura =
+    /// cotangent mean curvature after Nomura & Hamada (m2).
     #[arg(long, value_enum)]
     pub curvature: Option<CurvatureArg>,
-    /// Cap threshold τ_cap: a vertex is convex when w > τ_cap (w in units of 1/R;
-    /// a sphere has w = 1).
-    #[arg(long)]
-    pub cap_threshold: Option<f32>,
-    /// Pit threshold τ_pit: a vertex is concave when w < −τ_pit.
-    #[arg(long)]
-    pub pit_threshold: Option<f32>,
+    /// Curvature smoothing σ before thresholding, in units of R (0: none).
+    #[arg(long, value_name = "σ")]
+    pub smooth: Option<f64>,
+    /// Cap threshold τ_cap: a vertex is convex when w > τ_cap (w in units of
+    /// 1/R; a sphere has w = 1), or a percentile of the mesh's w such as 97%
+    /// (never under 1).
+    #[arg(long, value_name = "τ|P%", value_parser = parse_threshold, allow_hyphen_values = true)]
+    pub cap_threshold: Option<Threshold>,
+    /// Pit threshold τ_pit: a vertex is concave when w < −τ_pit, or a
+    /// percentile of −w such as 97% (never under 1).
+    #[arg(long, value_name = "τ|P%", value_parser = parse_threshold, allow_hyphen_values = true)]
+    pub pit_threshold: Option<Threshold>,
+    /// Suggestive-contour threshold t_d on R²·D_w(sin²θ κ_r), or a
+    /// percentile of it over the faces a zero of κ_r crosses.
+    #[arg(long, value_name = "t|P%", value_parser = parse_threshold)]
+    pub suggestive_threshold: Option<Threshold>,
+    /// Drop cap, pit and suggestive chains whose extent (bounding-box
+    /// diagonal) is under this, in units of R.
+    #[arg(long, value_name = "L")]
+    pub prune_length: Option<f64>,
+    /// Drop cap, pit and suggestive chains whose mean ratio to their
+    /// threshold is under this (1: keep all).
+    #[arg(long, value_name = "S")]
+    pub prune_strength: Option<f32>,
     /// Chaining graphs G (§3.2): undirected (fewer, longer chains) or directed
     /// (random edge directions: more, shorter chains, a looser drawing).
     #[arg(long, value_enum)]
@@ -115,6 +137,8 @@ pub enum CurvatureArg {
     Turk,
     /// Mean curvature (Nomura & Hamada).
     Nomura,
+    /// Principal curvatures from curvature tensors (Rusinkiewicz).
+    Tensor,
 }
 
 /// `--graph` values.
@@ -158,6 +182,10 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((num(a)?, num(b)?))
 }
 
+fn parse_threshold(s: &str) -> Result<Threshold, String> {
+    Threshold::parse(s)
+}
+
 fn parse_units(s: &str) -> Result<Units, String> {
     Units::parse(s).map_err(|e| e.to_string())
 }
@@ -176,7 +204,9 @@ fn parse_features(s: &str) -> Result<FeatureList, String> {
         let k = MESH_KINDS
             .into_iter()
             .find(|k| k.name() == w)
-            .ok_or_else(|| format!("`{w}`: use silhouette, boundary, crease, cap, pit or all"))?;
+            .ok_or_else(|| {
+                format!("`{w}`: use silhouette, boundary, crease, cap, pit, suggestive or all")
+            })?;
         kinds.push(k);
     }
     kinds.sort();
@@ -206,6 +236,7 @@ impl MeshArgs {
             o.curvature = match c {
                 CurvatureArg::Turk => Estimator::Turk,
                 CurvatureArg::Nomura => Estimator::Nomura,
+                CurvatureArg::Tensor => Estimator::Tensor,
             };
         }
         if let Some(g) = self.graph {
@@ -219,8 +250,12 @@ impl MeshArgs {
         }
         overlay_given!(self, o;
             crease,
+            smooth,
             cap_threshold,
             pit_threshold,
+            suggestive_threshold,
+            prune_length,
+            prune_strength,
             seed,
             offset,
             min_weight,
@@ -268,17 +303,18 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
             result.load.degenerate
         );
         eprintln!(
-            "{:<11} {:>7} {:>6} {:>8} {:>8}",
-            "type", "edges", "n_c", "l_c", "strokes"
+            "{:<11} {:>7} {:>6} {:>8} {:>8} {:>7}",
+            "type", "edges", "n_c", "l_c", "strokes", "pruned"
         );
         for s in &result.stats {
             eprintln!(
-                "{:<11} {:>7} {:>6} {:>8.1} {:>8}",
+                "{:<11} {:>7} {:>6} {:>8.1} {:>8} {:>7}",
                 s.kind.name(),
                 s.edges,
                 s.chains,
                 s.mean_length,
-                s.strokes
+                s.strokes,
+                s.pruned
             );
         }
     }
@@ -307,7 +343,12 @@ mod tests {
             parse_features("pit,silhouette").unwrap().0,
             vec![LineKind::Silhouette, LineKind::Pit]
         );
-        assert_eq!(parse_features("all").unwrap().0.len(), 5);
+        assert_eq!(parse_features("all").unwrap().0.len(), 6);
+        assert_eq!(
+            parse_features("suggestive").unwrap().0,
+            vec![LineKind::Suggestive]
+        );
+        assert_eq!(parse_threshold("97%").unwrap(), Threshold::Percentile(97.0));
         assert!(parse_features("ridge").is_err());
     }
 }

@@ -39,6 +39,12 @@ pub enum Estimator {
     /// radius r and ring radius a is positive on its inner ring unless
     /// a < 2r, so on slim tori this estimator finds no pits.
     Nomura,
+    /// Principal curvatures from per-vertex curvature tensors
+    /// (Rusinkiewicz 2004, [`super::tensor`]): w = κ₂·R on elliptic convex
+    /// regions, κ₁·R on elliptic concave ones and 0 elsewhere
+    /// ([`super::tensor::elliptic_measure`]: the paper's footnote on
+    /// elliptic regions), with max |κ|·R as the line weight.
+    Tensor,
 }
 
 /// w_i for every vertex, scaled by `radius` (see [`Estimator`]).
@@ -51,6 +57,9 @@ pub fn vertex_curvature(
     match estimator {
         Estimator::Turk => turk(mesh, he, radius),
         Estimator::Nomura => nomura(mesh, he, radius),
+        Estimator::Tensor => {
+            super::tensor::elliptic_measure(&super::tensor::principal(mesh, he, 0), radius)
+        }
     }
 }
 
@@ -122,7 +131,7 @@ fn nomura(mesh: &TriMesh, he: &HalfEdgeMesh, radius: f32) -> Vec<f32> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// A UV sphere of radius 1 (rings × segments quads, poles as fans).
@@ -162,7 +171,7 @@ mod tests {
     fn unit_sphere_is_convex_with_w_near_one_for_both() {
         let m = sphere(24, 48);
         let he = HalfEdgeMesh::build(&m);
-        for est in [Estimator::Turk, Estimator::Nomura] {
+        for est in [Estimator::Turk, Estimator::Nomura, Estimator::Tensor] {
             let w = vertex_curvature(&m, &he, est, 1.0);
             for (i, &x) in w.iter().enumerate() {
                 assert!((0.5..1.5).contains(&x), "{est:?} vertex {i}: {x}");
@@ -186,7 +195,7 @@ mod tests {
             t.swap(1, 2);
         }
         let he = HalfEdgeMesh::build(&m);
-        for est in [Estimator::Turk, Estimator::Nomura] {
+        for est in [Estimator::Turk, Estimator::Nomura, Estimator::Tensor] {
             let w = vertex_curvature(&m, &he, est, 1.0);
             assert!(w.iter().all(|&x| x < -0.5), "{est:?}");
         }

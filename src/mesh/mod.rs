@@ -3,9 +3,12 @@
 //! B-splines and tested for visibility, as a [`Drawing`].
 //!
 //! The stages, one module each: [`load`] (OBJ → welded [`TriMesh`]),
-//! [`halfedge`] (adjacency and normals), [`curvature`] (w_i, §3.1),
-//! [`camera`] (the exact view of docs/ARCHITECTURE.md), [`features`] (edge types,
-//! §3.1), [`chain`] (§3.2), [`zbuffer`] and [`visibility`] (§3.5),
+//! [`halfedge`] (adjacency and normals), [`curvature`] and [`tensor`]
+//! (w_i, §3.1), [`smooth`] and [`threshold`] (curvature at a scale,
+//! thresholds as percentiles), [`camera`] (the exact view of
+//! docs/ARCHITECTURE.md), [`features`] (edge types, §3.1), [`suggestive`]
+//! (DeCarlo et al.'s suggestive contours), [`chain`] (§3.2) and [`prune`],
+//! [`zbuffer`] and [`visibility`] (§3.5),
 //! [`weight`] (§3.3), the B-spline of [`crate::curve::bspline`] (§3.4) and
 //! [`source`] (the shaded `source` layer).
 //!
@@ -26,9 +29,14 @@ pub mod features;
 pub mod halfedge;
 pub mod input;
 pub mod load;
+pub mod prune;
 pub mod rng;
+pub mod smooth;
 pub mod soup;
 pub mod source;
+pub mod suggestive;
+pub mod tensor;
+pub mod threshold;
 pub mod trimesh;
 pub mod units;
 pub mod visibility;
@@ -39,6 +47,7 @@ pub use camera::{Camera, View};
 pub use chain::{Chain, GraphKind};
 pub use curvature::Estimator;
 pub use input::sniff::Format;
+pub use threshold::Threshold;
 pub use trimesh::{LoadReport, Part, TriMesh};
 pub use units::{ModelScale, Units};
 
@@ -52,14 +61,19 @@ use std::path::Path;
 use visibility::{Run, Scene};
 use zbuffer::DepthBuffer;
 
-/// The five mesh feature types, in chaining and drawing order.
-pub const MESH_KINDS: [LineKind; 5] = [
+/// The six mesh feature types, in chaining and drawing order.
+pub const MESH_KINDS: [LineKind; 6] = [
     LineKind::Silhouette,
     LineKind::Boundary,
     LineKind::Crease,
     LineKind::Cap,
     LineKind::Pit,
+    LineKind::Suggestive,
 ];
+
+/// The floor of a percentile cap or pit threshold, in units of 1/R: a
+/// vertex bent less than the bounding sphere is never a cap or pit.
+pub const CURVATURE_FLOOR: f32 = 1.0;
 
 /// Every option of the mesh pipeline, the one record of them: serde names
 /// are the `fewlines mesh` option names, [`Default`] holds the defaults
@@ -71,17 +85,30 @@ pub struct MeshOptions {
     /// Camera and canvas (`view`, `fov`, `ortho`, `size`).
     #[serde(flatten)]
     pub view: View,
-    /// Which feature types to draw (default: all five).
+    /// Which feature types to draw (default: all six).
     pub features: Vec<LineKind>,
     /// Crease angle range (min, max) in degrees (default 45, 180).
     pub crease: (f64, f64),
-    /// Curvature estimator for caps, pits and weights (default Turk).
+    /// Curvature estimator for caps, pits and weights (default tensor).
     pub curvature: Estimator,
-    /// τ_cap: convex when w > τ_cap (w in units of 1/R; default 4).
-    pub cap_threshold: f32,
-    /// τ_pit: concave when w < −τ_pit (default 8: Turk's κ_max counts every
-    /// saddle as concave, so scanned meshes need a higher pit threshold).
-    pub pit_threshold: f32,
+    /// σ of the curvature smoothing, in units of R (default 0.03; 0: none).
+    pub smooth: f64,
+    /// τ_cap: convex when w > τ_cap (w in units of 1/R), or a percentile
+    /// of the mesh's w, never under [`CURVATURE_FLOOR`] (default 97%).
+    pub cap_threshold: Threshold,
+    /// τ_pit: concave when w < −τ_pit, or a percentile of −w (default 97%).
+    pub pit_threshold: Threshold,
+    /// t_d of suggestive contours: the least R²·D_w(sin²θ κ_r), or a
+    /// percentile of it over the faces a zero crosses, never under
+    /// [`suggestive::STRENGTH_FLOOR`] (default 50%).
+    pub suggestive_threshold: Threshold,
+    /// Cap, pit and suggestive chains whose extent (bounding-box diagonal)
+    /// is under this, in units of R, or that are tangled
+    /// ([`prune::MAX_TANGLE`]), are dropped (default 0.07).
+    pub prune_length: f64,
+    /// Cap, pit and suggestive chains whose mean ratio to their threshold
+    /// is under this are dropped (default 1.1).
+    pub prune_strength: f32,
     /// Undirected or directed chaining graphs (default undirected).
     pub graph: GraphKind,
     /// Seed of the one random generator (default 0).
@@ -126,9 +153,13 @@ impl Default for MeshOptions {
             view: View::default(),
             features: MESH_KINDS.to_vec(),
             crease: (45.0, 180.0),
-            curvature: Estimator::Turk,
-            cap_threshold: 4.0,
-            pit_threshold: 8.0,
+            curvature: Estimator::Tensor,
+            smooth: 0.03,
+            cap_threshold: Threshold::Percentile(97.0),
+            pit_threshold: Threshold::Percentile(97.0),
+            suggestive_threshold: Threshold::Percentile(50.0),
+            prune_length: 0.07,
+            prune_strength: 1.1,
             graph: GraphKind::Undirected,
             seed: 0,
             order: 3,
@@ -170,8 +201,34 @@ impl MeshOptions {
         if !(2..=6).contains(&self.order) {
             return bad(format!("--order {}: must be 2..=6", self.order));
         }
-        if !(self.cap_threshold.is_finite() && self.pit_threshold.is_finite()) {
-            return bad("--cap-threshold/--pit-threshold must be finite".into());
+        for (name, t) in [
+            ("cap-threshold", self.cap_threshold),
+            ("pit-threshold", self.pit_threshold),
+            ("suggestive-threshold", self.suggestive_threshold),
+        ] {
+            if !t.is_valid() {
+                return bad(format!(
+                    "--{name} {t}: must be a finite number or a percentile 0%..=100%"
+                ));
+            }
+        }
+        if !(self.smooth.is_finite() && (0.0..=1.0).contains(&self.smooth)) {
+            return bad(format!(
+                "--smooth {}: must be 0..=1 (units of R)",
+                self.smooth
+            ));
+        }
+        if !(self.prune_length.is_finite() && self.prune_length >= 0.0) {
+            return bad(format!(
+                "--prune-length {}: must be >= 0",
+                self.prune_length
+            ));
+        }
+        if !(self.prune_strength.is_finite() && self.prune_strength >= 0.0) {
+            return bad(format!(
+                "--prune-strength {}: must be >= 0",
+                self.prune_strength
+            ));
         }
         if !(self.offset.is_finite() && self.offset >= 0.0) {
             return bad(format!("--offset {}: must be >= 0", self.offset));
@@ -216,6 +273,8 @@ pub struct TypeStats {
     pub mean_length: f64,
     /// Strokes drawn (visible, plus hidden when asked).
     pub strokes: usize,
+    /// Chains dropped by length or strength ([`prune`]).
+    pub pruned: usize,
 }
 
 /// A drawing plus what the caller should report.
@@ -247,12 +306,37 @@ pub struct Analysis {
     pub bounds: ([f64; 3], f64),
     /// The camera.
     pub camera: Camera,
-    /// w_i per vertex (units of 1/R).
+    /// w_i per vertex (units of 1/R): what caps and pits are selected by.
     pub curvature: Vec<f32>,
+    /// The line-weight measure per vertex (units of 1/R; §3.3): w_i, or
+    /// for `--curvature tensor` the larger |κ| ([`tensor::weight_measure`]).
+    pub weights: Vec<f32>,
+    /// Principal curvatures and directions, when the estimator or
+    /// suggestive contours needed them.
+    pub tensors: Option<tensor::Tensors>,
+    /// The suggestive contours' points and segments, when selected. Their
+    /// chain vertices are numbered after the mesh's vertices.
+    pub suggestive: Option<suggestive::Suggestive>,
+    /// The thresholds used: τ_cap, τ_pit (units of 1/R) and t_d.
+    pub thresholds: [f32; 3],
     /// The type of each edge of `halfedge.edges`.
     pub edge_kinds: Vec<Option<LineKind>>,
     /// Chains of each selected type, in [`MESH_KINDS`] order.
     pub chains: Vec<(LineKind, Vec<Chain>)>,
+    /// Chains pruned of each selected type, in the order of `chains`.
+    pub pruned: Vec<usize>,
+}
+
+impl Analysis {
+    /// The position of chain vertex `v` (a mesh vertex, or past the mesh's
+    /// vertices a suggestive-contour point).
+    pub fn position(&self, mesh: &TriMesh, v: u32) -> [f32; 3] {
+        let nv = mesh.positions.len();
+        match &self.suggestive {
+            Some(s) if v as usize >= nv => s.positions[v as usize - nv],
+            _ => mesh.positions[v as usize],
+        }
+    }
 }
 
 /// Classifies and chains the edges of `mesh` under `opts`.
@@ -273,36 +357,122 @@ pub fn analyse_with_camera(
     opts: &MeshOptions,
 ) -> Analysis {
     let radius = if bounds.1 > 0.0 { bounds.1 } else { 1.0 };
-    let w = curvature::vertex_curvature(mesh, &he, opts.curvature, radius as f32);
+    let r = radius as f32;
+    let steps = smooth::steps_for(opts.smooth * radius, smooth::mean_edge_length(mesh, &he));
+    let want_suggestive = opts.features.contains(&LineKind::Suggestive);
+    let tensors = (opts.curvature == Estimator::Tensor || want_suggestive)
+        .then(|| tensor::principal(mesh, &he, steps));
+    let (w, weights) = match (&tensors, opts.curvature) {
+        (Some(t), Estimator::Tensor) => {
+            (tensor::elliptic_measure(t, r), tensor::weight_measure(t, r))
+        }
+        _ => {
+            let w = curvature::vertex_curvature(mesh, &he, opts.curvature, r);
+            let w = if steps > 0 {
+                let one: Vec<[f32; 1]> = w.iter().map(|&x| [x]).collect();
+                let area = tensor::vertex_areas(mesh);
+                smooth::diffuse(&one, &area, &he, steps)
+                    .into_iter()
+                    .map(|[x]| x)
+                    .collect()
+            } else {
+                w
+            };
+            (w.clone(), w)
+        }
+    };
     let front = features::front_faces(mesh, &he, &cam);
     let params = features::FeatureParams {
         crease: opts.crease,
-        cap_threshold: opts.cap_threshold,
-        pit_threshold: opts.pit_threshold,
+        cap_threshold: opts
+            .cap_threshold
+            .resolve(w.iter().copied(), CURVATURE_FLOOR),
+        pit_threshold: opts
+            .pit_threshold
+            .resolve(w.iter().map(|x| -x), CURVATURE_FLOOR),
     };
     let kinds = features::classify_edges(&he, &front, &w, &params);
+    let sugg = match (&tensors, want_suggestive) {
+        (Some(t), true) => Some(suggestive::find(
+            mesh,
+            &he,
+            t,
+            &front,
+            &cam,
+            &weights,
+            opts.suggestive_threshold,
+            r,
+        )),
+        _ => None,
+    };
     let mut rng = rng::SplitMix64::new(opts.seed);
     let mut chains = Vec::new();
+    let mut pruned = Vec::new();
+    let nv = mesh.positions.len();
+    let pos = |v: u32| match &sugg {
+        Some(s) if v as usize >= nv => s.positions[v as usize - nv],
+        _ => mesh.positions[v as usize],
+    };
+    let ratio = |x: f32, t: f32| if t > 0.0 { x / t } else { f32::INFINITY };
     for kind in MESH_KINDS {
         if !opts.features.contains(&kind) {
             continue;
         }
-        let edges: Vec<[u32; 2]> = he
-            .edges
-            .iter()
-            .zip(&kinds)
-            .filter(|(_, &k)| k == Some(kind))
-            .map(|(e, _)| e.v)
-            .collect();
-        chains.push((kind, chain::build_all_chains(&edges, opts.graph, &mut rng)));
+        let edges: Vec<[u32; 2]> = match (kind, &sugg) {
+            (LineKind::Suggestive, Some(s)) => s.segments.clone(),
+            _ => he
+                .edges
+                .iter()
+                .zip(&kinds)
+                .filter(|(_, &k)| k == Some(kind))
+                .map(|(e, _)| e.v)
+                .collect(),
+        };
+        let built = chain::build_all_chains(&edges, opts.graph, &mut rng);
+        let (kept, dropped) = match kind {
+            LineKind::Cap => prune::prune(
+                built,
+                pos,
+                |v| ratio(w[v as usize], params.cap_threshold),
+                opts.prune_length * radius,
+                opts.prune_strength,
+            ),
+            LineKind::Pit => prune::prune(
+                built,
+                pos,
+                |v| ratio(-w[v as usize], params.pit_threshold),
+                opts.prune_length * radius,
+                opts.prune_strength,
+            ),
+            LineKind::Suggestive => prune::prune(
+                built,
+                pos,
+                |v| sugg.as_ref().map_or(1.0, |s| s.strength[v as usize - nv]),
+                opts.prune_length * radius,
+                opts.prune_strength,
+            ),
+            _ => (built, 0),
+        };
+        chains.push((kind, kept));
+        pruned.push(dropped);
     }
+    let thresholds = [
+        params.cap_threshold,
+        params.pit_threshold,
+        sugg.as_ref().map_or(0.0, |s| s.threshold),
+    ];
     Analysis {
         halfedge: he,
         bounds,
         camera: cam,
         curvature: w,
+        weights,
+        tensors,
+        suggestive: sugg,
+        thresholds,
         edge_kinds: kinds,
         chains,
+        pruned,
     }
 }
 
@@ -388,10 +558,30 @@ pub fn render(
         &greys,
     );
     let png = source::encode_png(&grey, w, h);
+    // Suggestive-contour points follow the mesh's vertices.
+    let extended = a
+        .suggestive
+        .as_ref()
+        .filter(|s| !s.positions.is_empty())
+        .map(|s| {
+            (
+                [mesh.positions.as_slice(), &s.positions].concat(),
+                [a.halfedge.vertex_normals.as_slice(), &s.normals].concat(),
+                [a.weights.as_slice(), &s.weights].concat(),
+            )
+        });
+    let (positions, normals, weights) = match &extended {
+        Some((p, n, w)) => (p.as_slice(), n.as_slice(), w.as_slice()),
+        None => (
+            mesh.positions.as_slice(),
+            a.halfedge.vertex_normals.as_slice(),
+            a.weights.as_slice(),
+        ),
+    };
     let scene = Scene {
-        positions: &mesh.positions,
-        normals: &a.halfedge.vertex_normals,
-        curvature: &a.curvature,
+        positions,
+        normals,
+        curvature: weights,
         camera: cam,
         zbuffer: &zb,
         offset: opts.offset * a.bounds.1,
@@ -401,10 +591,14 @@ pub fn render(
     } else {
         None
     };
+    let nv = mesh.positions.len();
     let part_of = |c: &Chain| {
-        vertex_parts
-            .as_ref()
-            .map_or(0, |of| of[c.vertices[0] as usize])
+        let v = c.vertices[0] as usize;
+        let v = match &a.suggestive {
+            Some(s) if v >= nv => s.anchors[v - nv] as usize,
+            _ => v,
+        };
+        vertex_parts.as_ref().map_or(0, |of| of[v])
     };
     let runs: Vec<(LineKind, Vec<(u32, Run)>)> = if in_view {
         a.chains
@@ -434,19 +628,24 @@ pub fn render(
     let mut strokes = Vec::new();
     let mut stroke_parts = Vec::new();
     let mut stats = Vec::new();
-    for ((kind, chains), (_, runs)) in a.chains.iter().zip(&runs) {
+    for (((kind, chains), (_, runs)), &pruned) in a.chains.iter().zip(&runs).zip(&a.pruned) {
         let (made, parts): (Vec<Stroke>, Vec<u32>) = runs
             .par_iter()
             .filter_map(|(p, r)| make_stroke(*kind, r, w_ref, opts).map(|s| (s, *p)))
             .unzip();
         stroke_parts.extend(parts);
         let (n_c, l_c) = chain::chain_stats(chains);
+        let edges = match (kind, &a.suggestive) {
+            (LineKind::Suggestive, Some(s)) => s.segments.len(),
+            _ => a.edge_kinds.iter().filter(|&&k| k == Some(*kind)).count(),
+        };
         stats.push(TypeStats {
             kind: *kind,
-            edges: a.edge_kinds.iter().filter(|&&k| k == Some(*kind)).count(),
+            edges,
             chains: n_c,
             mean_length: l_c,
             strokes: made.len(),
+            pruned,
         });
         strokes.extend(made);
     }
@@ -539,6 +738,11 @@ fn make_stroke(kind: LineKind, run: &Run, w_ref: f32, opts: &MeshOptions) -> Opt
 fn parameters(opts: &MeshOptions, a: &Analysis, w_ref: f32) -> serde_json::Value {
     let mut record = serde_json::to_value(opts).unwrap_or_default();
     record["reference-curvature"] = w_ref.into();
+    record["thresholds"] = serde_json::json!({
+        "cap": a.thresholds[0],
+        "pit": a.thresholds[1],
+        "suggestive": a.thresholds[2],
+    });
     record["camera"] = serde_json::json!({
         "centre": a.bounds.0,
         "radius": a.bounds.1,
@@ -567,7 +771,10 @@ mod tests {
         assert_eq!(v["size"], serde_json::json!([640, 1024]));
         assert_eq!(v["features"], serde_json::json!(["silhouette", "pit"]));
         assert_eq!(v["graph"], "directed");
-        assert_eq!(v["cap-threshold"], 4.0);
+        assert_eq!(v["cap-threshold"], "97%");
+        o.pit_threshold = Threshold::Value(8.0);
+        let v = serde_json::to_value(&o).unwrap();
+        assert_eq!(v["pit-threshold"], 8.0);
         assert_eq!(serde_json::from_value::<MeshOptions>(v).unwrap(), o);
         let partial: MeshOptions =
             serde_json::from_value(serde_json::json!({"fov": 50.0})).unwrap();

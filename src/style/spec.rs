@@ -140,7 +140,8 @@ impl Default for TextureSpec {
 }
 
 /// `[kinds.NAME]`: overrides for one line kind (`image`, `silhouette`,
-/// `boundary`, `crease`, `cap`, `pit`) or for every `hidden` line.
+/// `boundary`, `crease`, `cap`, `pit`, `suggestive`) or for every `hidden`
+/// line.
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct KindSpec {
@@ -225,13 +226,14 @@ impl Default for StyleSpec {
 }
 
 /// The kind names `[kinds.*]` accepts.
-pub const KIND_KEYS: [&str; 7] = [
+pub const KIND_KEYS: [&str; 8] = [
     "image",
     "silhouette",
     "boundary",
     "crease",
     "cap",
     "pit",
+    "suggestive",
     "hidden",
 ];
 
