@@ -305,3 +305,263 @@ fn the_drawing_carries_source_render_and_provenance() {
     }
     assert_eq!(r.stats.len(), 6);
 }
+
+/// A torus of ring radius 1 and tube radius 0.4 about Y (`nu` around the
+/// axis, `nv` around the tube), as OBJ text.
+fn torus_obj(nu: usize, nv: usize) -> String {
+    let (a, r) = (1.0f32, 0.4f32);
+    let mut s = String::new();
+    for j in 0..nv {
+        for i in 0..nu {
+            let (su, cu) = (std::f32::consts::TAU * i as f32 / nu as f32).sin_cos();
+            let (sv, cv) = (std::f32::consts::TAU * j as f32 / nv as f32).sin_cos();
+            let rho = a + r * cv;
+            s += &format!("v {} {} {}\n", rho * cu, r * sv, -rho * su);
+        }
+    }
+    let id = |i: usize, j: usize| (j % nv) * nu + i % nu + 1;
+    for j in 0..nv {
+        for i in 0..nu {
+            let (p, q, r_, t) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            s += &format!("f {p} {q} {r_}\nf {p} {r_} {t}\n");
+        }
+    }
+    s
+}
+
+#[test]
+fn a_slanted_torus_has_suggestive_contours_on_its_inner_half_and_a_sphere_none() {
+    // κ_r = 0 needs a direction of negative curvature: on a torus only the
+    // inner half (tube angle v with cos v < 0, ring radius < 1) has one.
+    let obj = torus_obj(120, 48);
+    let opts = MeshOptions {
+        view: View {
+            ortho: true,
+            ..view(0.0, 30.0)
+        },
+        ..MeshOptions::default()
+    };
+    let (m, _) = load::load_obj_bytes(obj.as_bytes(), "torus.obj".as_ref()).unwrap();
+    let a = analyse(&m, &opts).unwrap();
+    let sg = a.suggestive.as_ref().expect("suggestive is a default kind");
+    assert!(sg.segments.len() > 20, "{} segments", sg.segments.len());
+    for p in &sg.positions {
+        let ring = (p[0] * p[0] + p[2] * p[2]).sqrt();
+        assert!(ring < 1.0 + 0.05, "a zero of κ_r on the convex half: {p:?}");
+    }
+    let r = fewlines::mesh::draw_mesh_bytes(obj.as_bytes(), "torus.obj", &opts).unwrap();
+    let n = r.drawing.strokes_of(LineKind::Suggestive, true).count();
+    assert!(n >= 1, "no visible suggestive stroke");
+    let svg = fewlines::render::svg::to_string(&r.drawing);
+    assert!(
+        svg.contains("id=\"lines-suggestive\""),
+        "the layer sub-group"
+    );
+    let st = r
+        .stats
+        .iter()
+        .find(|s| s.kind == LineKind::Suggestive)
+        .unwrap();
+    assert_eq!(st.strokes, n);
+
+    let sphere = mesh("uvsphere-blender.obj");
+    let a = analyse(&sphere, &MeshOptions::default()).unwrap();
+    assert!(
+        a.suggestive.unwrap().segments.is_empty(),
+        "κ_r > 0 everywhere"
+    );
+}
+
+#[test]
+fn without_suggestive_in_features_none_are_computed_or_drawn() {
+    let opts = MeshOptions {
+        features: vec![LineKind::Silhouette, LineKind::Cap, LineKind::Pit],
+        ..MeshOptions::default()
+    };
+    let r = draw_mesh(&fixture("bunny-npm.obj"), &opts).unwrap();
+    assert_eq!(r.drawing.strokes_of(LineKind::Suggestive, true).count(), 0);
+    assert_eq!(r.stats.len(), 3);
+}
+
+fn strokes(r: &fewlines::mesh::MeshResult, kind: LineKind) -> usize {
+    r.stats
+        .iter()
+        .find(|s| s.kind == kind)
+        .map_or(0, |s| s.strokes)
+}
+
+#[test]
+fn the_defaults_keep_the_npm_bunnys_caps_and_pits_but_fewer_than_its_outline() {
+    let r = draw_mesh(&fixture("bunny-npm.obj"), &MeshOptions::default()).unwrap();
+    let (cap, pit) = (strokes(&r, LineKind::Cap), strokes(&r, LineKind::Pit));
+    assert!(cap >= 1 && pit >= 1, "caps {cap}, pits {pit}");
+    assert!(
+        cap + pit <= strokes(&r, LineKind::Silhouette),
+        "caps {cap}, pits {pit}"
+    );
+    assert!(strokes(&r, LineKind::Suggestive) >= 1);
+    // Pruning is what keeps it to a few: without it there are many more.
+    let unpruned = MeshOptions {
+        prune_length: 0.0,
+        prune_strength: 0.0,
+        ..MeshOptions::default()
+    };
+    let u = draw_mesh(&fixture("bunny-npm.obj"), &unpruned).unwrap();
+    assert!(strokes(&u, LineKind::Cap) > cap);
+    assert!(u.stats.iter().all(|s| s.pruned == 0));
+    assert!(r.stats.iter().map(|s| s.pruned).sum::<usize>() > 0);
+}
+
+#[test]
+fn a_percentile_threshold_is_the_percentile_of_the_meshs_curvature() {
+    let m = mesh("bunny-npm.obj");
+    let opts = MeshOptions {
+        curvature: Estimator::Turk,
+        smooth: 0.0,
+        cap_threshold: Threshold::Percentile(90.0),
+        pit_threshold: Threshold::Value(8.0),
+        ..MeshOptions::default()
+    };
+    let a = analyse(&m, &opts).unwrap();
+    let mut w = a.curvature.clone();
+    w.sort_by(f32::total_cmp);
+    let want = w[((w.len() - 1) as f64 * 0.9).round() as usize].max(1.0);
+    assert_eq!(a.thresholds[0], want);
+    assert_eq!(a.thresholds[1], 8.0);
+    let d = draw_mesh(&fixture("bunny-npm.obj"), &opts).unwrap().drawing;
+    assert_eq!(d.provenance.parameters["cap-threshold"], "90%");
+    assert_eq!(
+        d.provenance.parameters["thresholds"]["cap"]
+            .as_f64()
+            .unwrap() as f32,
+        want
+    );
+}
+
+/// A rounded box, as a machined part is: flat faces, cylindrical fillets of
+/// radius `rho` along the edges, spherical corners; `n`×`n` quads a face.
+fn rounded_box_obj(n: usize, rho: f32) -> String {
+    let half = [1.0f32, 0.6, 0.4];
+    let mut s = String::new();
+    let mut faces = String::new();
+    let mut count = 0;
+    for axis in 0..3 {
+        for sign in [-1.0f32, 1.0] {
+            let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+            let base = count;
+            for j in 0..=n {
+                for i in 0..=n {
+                    let mut q = [0f32; 3];
+                    q[axis] = sign;
+                    q[a] = 2.0 * i as f32 / n as f32 - 1.0;
+                    q[b] = 2.0 * j as f32 / n as f32 - 1.0;
+                    let q = [0, 1, 2].map(|k| q[k] * (half[k] + rho));
+                    let c = [0, 1, 2].map(|k| q[k].clamp(-half[k], half[k]));
+                    let d = [0, 1, 2].map(|k| q[k] - c[k]);
+                    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                    let p = [0, 1, 2].map(|k| c[k] + rho * d[k] / l);
+                    s += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+                    count += 1;
+                }
+            }
+            let id = |i: usize, j: usize| base + j * (n + 1) + i + 1;
+            for j in 0..n {
+                for i in 0..n {
+                    let (p, q, r, t) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+                    if sign > 0.0 {
+                        faces += &format!("f {p} {q} {r}\nf {p} {r} {t}\n");
+                    } else {
+                        faces += &format!("f {p} {r} {q}\nf {p} {t} {r}\n");
+                    }
+                }
+            }
+        }
+    }
+    s + &faces
+}
+
+#[test]
+fn a_machined_part_gets_no_caps_or_pits_along_its_fillets() {
+    let obj = rounded_box_obj(40, 0.15);
+    let draw = |opts: &MeshOptions| {
+        let (m, _) = load::load_obj_bytes(obj.as_bytes(), "part.obj".as_ref()).unwrap();
+        (analyse(&m, opts).unwrap(), m)
+    };
+    let (a, m) = draw(&MeshOptions::default());
+    assert!(a.halfedge.non_manifold == 0 && a.halfedge.inconsistent == 0);
+    assert_eq!(count(&a, LineKind::Boundary), 0, "the faces weld shut");
+    // Elliptic caps lie on the spherical corners only, never on a fillet
+    // (a cylinder) or a flat face.
+    let corner = |p: [f32; 3]| {
+        [1.0f32, 0.6, 0.4]
+            .iter()
+            .zip(p)
+            .all(|(h, x)| x.abs() > h - 0.01)
+    };
+    for (kind, chains) in &a.chains {
+        if matches!(kind, LineKind::Cap | LineKind::Pit) {
+            for c in chains {
+                for &v in &c.vertices {
+                    assert!(corner(m.positions[v as usize]), "{kind:?} off a corner");
+                }
+            }
+        }
+    }
+    assert_eq!(count(&a, LineKind::Pit), 0);
+    // Turk's estimator with the old fixed thresholds marks the fillets.
+    let turk = MeshOptions {
+        curvature: Estimator::Turk,
+        cap_threshold: Threshold::Value(4.0),
+        prune_length: 0.0,
+        ..MeshOptions::default()
+    };
+    let (t, _) = draw(&turk);
+    assert!(
+        count(&t, LineKind::Cap) > 100,
+        "{}",
+        count(&t, LineKind::Cap)
+    );
+}
+
+#[test]
+fn the_command_line_takes_percentiles_and_the_sixth_kind() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("b.svg");
+    let bunny = fixture("bunny-npm.obj");
+    let o = common::fewlines(&[
+        "mesh",
+        common::s(&bunny),
+        "-o",
+        common::s(&out),
+        "--features",
+        "silhouette,suggestive,cap",
+        "--cap-threshold",
+        "95%",
+        "--suggestive-threshold",
+        "2",
+        "--smooth",
+        "0.02",
+        "--stats",
+    ]);
+    let err = common::stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        err.contains("suggestive") && err.contains("pruned"),
+        "{err}"
+    );
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        svg.contains("cap-threshold&quot;:&quot;95%"),
+        "recorded as given"
+    );
+    let bad = common::fewlines(&[
+        "mesh",
+        common::s(&bunny),
+        "-o",
+        common::s(&out),
+        "--cap-threshold",
+        "120%",
+    ]);
+    assert!(!bad.status.success());
+    assert!(common::stderr(&bad).contains("0..=100"));
+}

@@ -178,36 +178,55 @@ pub fn vertex_areas(mesh: &TriMesh) -> Vec<f32> {
     area.into_iter().map(|a| a as f32).collect()
 }
 
-/// The tensor of every vertex in its own frame, (II_uu, II_uv, II_vv), and
-/// the vertex areas (steps 1–3).
-fn vertex_tensors(mesh: &TriMesh, he: &HalfEdgeMesh) -> (Vec<[f64; 3]>, Vec<f64>) {
+/// The tensor of every vertex in its own frame `frames`, (II_uu, II_uv,
+/// II_vv), and the vertex areas (steps 2–3). Faces are fitted in parallel;
+/// their corners are summed in face order, so the result does not depend on
+/// the thread count.
+fn vertex_tensors(
+    mesh: &TriMesh,
+    he: &HalfEdgeMesh,
+    frames: &[(V3, V3, V3)],
+) -> (Vec<[f64; 3]>, Vec<f64>) {
     let nv = mesh.positions.len();
+    let corners: Vec<Option<[[f64; 4]; 3]>> = mesh
+        .triangles
+        .par_iter()
+        .with_min_len(1024)
+        .map(|t| {
+            let p = t.map(|v| mesh.positions[v as usize].map(f64::from));
+            let n = t.map(|v| frames[v as usize].2);
+            let nf = n3(x3(s3(p[1], p[0]), s3(p[2], p[0])));
+            let uf = n3(s3(p[1], p[0]));
+            if d3(nf, nf) == 0.0 || d3(uf, uf) == 0.0 {
+                return None;
+            }
+            let vf = x3(nf, uf);
+            let [e, f, g] = face_tensor(p, n, uf, vf)?;
+            let w = corner_areas(p);
+            Some([0, 1, 2].map(|c| {
+                let (u0, v0, _) = frames[t[c] as usize];
+                let (up, vp) = rotate_frame(u0, v0, nf);
+                let (u1, v1) = (d3(up, uf), d3(up, vf));
+                let (u2, v2) = (d3(vp, uf), d3(vp, vf));
+                [
+                    w[c] * (e * u1 * u1 + 2.0 * f * u1 * v1 + g * v1 * v1),
+                    w[c] * (e * u1 * u2 + f * (u1 * v2 + u2 * v1) + g * v1 * v2),
+                    w[c] * (e * u2 * u2 + 2.0 * f * u2 * v2 + g * v2 * v2),
+                    w[c],
+                ]
+            }))
+        })
+        .collect();
     let mut acc = vec![[0f64; 3]; nv];
     let mut weight = vec![0f64; nv];
-    let normal = |v: u32| he.vertex_normals[v as usize].map(f64::from);
-    for t in &mesh.triangles {
-        let p = t.map(|v| mesh.positions[v as usize].map(f64::from));
-        let n = t.map(normal);
-        let nf = n3(x3(s3(p[1], p[0]), s3(p[2], p[0])));
-        let uf = n3(s3(p[1], p[0]));
-        if d3(nf, nf) == 0.0 || d3(uf, uf) == 0.0 {
-            continue;
-        }
-        let vf = x3(nf, uf);
-        let Some([e, f, g]) = face_tensor(p, n, uf, vf) else {
-            continue;
-        };
-        let w = corner_areas(p);
-        for c in 0..3 {
-            let v = t[c] as usize;
-            let (u0, v0) = vertex_frame(n[c]);
-            let (up, vp) = rotate_frame(u0, v0, nf);
-            let (u1, v1) = (d3(up, uf), d3(up, vf));
-            let (u2, v2) = (d3(vp, uf), d3(vp, vf));
-            acc[v][0] += w[c] * (e * u1 * u1 + 2.0 * f * u1 * v1 + g * v1 * v1);
-            acc[v][1] += w[c] * (e * u1 * u2 + f * (u1 * v2 + u2 * v1) + g * v1 * v2);
-            acc[v][2] += w[c] * (e * u2 * u2 + 2.0 * f * u2 * v2 + g * v2 * v2);
-            weight[v] += w[c];
+    for (t, c) in mesh.triangles.iter().zip(&corners) {
+        let Some(c) = c else { continue };
+        for k in 0..3 {
+            let v = t[k] as usize;
+            for i in 0..3 {
+                acc[v][i] += c[k][i];
+            }
+            weight[v] += c[k][3];
         }
     }
     for (a, &w) in acc.iter_mut().zip(&weight) {
@@ -221,16 +240,17 @@ fn vertex_tensors(mesh: &TriMesh, he: &HalfEdgeMesh) -> (Vec<[f64; 3]>, Vec<f64>
 /// Principal curvatures and directions of every vertex, the tensor first
 /// smoothed with `smoothing` iterations of [`smooth::diffuse`] (0: none).
 pub fn principal(mesh: &TriMesh, he: &HalfEdgeMesh, smoothing: usize) -> Tensors {
-    let (mut t, area) = vertex_tensors(mesh, he);
     let frames: Vec<(V3, V3, V3)> = he
         .vertex_normals
-        .iter()
+        .par_iter()
+        .with_min_len(4096)
         .map(|n| {
             let n = n.map(f64::from);
             let (u, v) = vertex_frame(n);
             (u, v, n)
         })
         .collect();
+    let (mut t, area) = vertex_tensors(mesh, he, &frames);
     let area32: Vec<f32> = area.iter().map(|&a| a as f32).collect();
     if smoothing > 0 {
         // Σ κ_i d_i d_iᵀ as (xx, xy, xz, yy, yz, zz).
