@@ -182,11 +182,7 @@ pub fn vertex_areas(mesh: &TriMesh) -> Vec<f32> {
 /// II_vv), and the vertex areas (steps 2–3). Faces are fitted in parallel;
 /// their corners are summed in face order, so the result does not depend on
 /// the thread count.
-fn vertex_tensors(
-    mesh: &TriMesh,
-    he: &HalfEdgeMesh,
-    frames: &[(V3, V3, V3)],
-) -> (Vec<[f64; 3]>, Vec<f64>) {
+fn vertex_tensors(mesh: &TriMesh, frames: &[(V3, V3, V3)]) -> (Vec<[f64; 3]>, Vec<f64>) {
     let nv = mesh.positions.len();
     let corners: Vec<Option<[[f64; 4]; 3]>> = mesh
         .triangles
@@ -250,7 +246,7 @@ pub fn principal(mesh: &TriMesh, he: &HalfEdgeMesh, smoothing: usize) -> Tensors
             (u, v, n)
         })
         .collect();
-    let (mut t, area) = vertex_tensors(mesh, he, &frames);
+    let (mut t, area) = vertex_tensors(mesh, &frames);
     let area32: Vec<f32> = area.iter().map(|&a| a as f32).collect();
     if smoothing > 0 {
         // Σ κ_i d_i d_iᵀ as (xx, xy, xz, yy, yz, zz).
