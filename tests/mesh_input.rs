@@ -82,7 +82,22 @@ fn bad_parameters_are_refused() {
     let m = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/meshes/cube-blender.obj");
     for opts in [
         MeshOptions {
-            order: 7,
+            order: fewlines::mesh::PerKind::uniform(7),
+            ..MeshOptions::default()
+        },
+        MeshOptions {
+            order: fewlines::mesh::PerKind {
+                default: 3,
+                kinds: [(fewlines::LineKind::Crease, 1)].into(),
+            },
+            ..MeshOptions::default()
+        },
+        MeshOptions {
+            cap_threshold: fewlines::mesh::Threshold::Percentile(101.0),
+            ..MeshOptions::default()
+        },
+        MeshOptions {
+            smooth: -1.0,
             ..MeshOptions::default()
         },
         MeshOptions {

@@ -1,10 +1,11 @@
-//! End-to-end checks of the mesh pipeline (issue 3) on the fixtures in
+//! End-to-end checks of the mesh pipeline (issues 3 and 12) on the fixtures in
 //! `fixtures/meshes/`.
 
 mod common;
 
 use fewlines::mesh::{
-    analyse, draw_mesh, load, Analysis, Estimator, GraphKind, MeshOptions, Threshold, TriMesh, View,
+    analyse, draw_mesh, load, Analysis, Estimator, GraphKind, MeshOptions, PerKind, Threshold,
+    TriMesh, View,
 };
 use fewlines::{Drawing, LineKind};
 use kurbo::{ParamCurve, Point};
@@ -38,7 +39,7 @@ fn chains(a: &Analysis, kind: LineKind) -> &[fewlines::mesh::Chain] {
 fn cube_along_a_body_diagonal_has_a_hexagonal_outline_and_three_creases() {
     let opts = MeshOptions {
         view: view(45.0, 35.264_389_682_754_654),
-        order: 2,
+        order: PerKind::uniform(2),
         ..MeshOptions::default()
     };
     let m = mesh("cube-blender.obj");
@@ -138,7 +139,7 @@ fn directed_chaining_gives_more_and_shorter_chains() {
         let run = |graph| {
             // Unpruned, so that both graphs' chains cover the same edges.
             let opts = MeshOptions {
-                graph,
+                graph: PerKind::uniform(graph),
                 seed,
                 prune_length: 0.0,
                 prune_strength: 0.0,
@@ -184,8 +185,8 @@ fn end_gaps(d: &Drawing) -> Vec<f64> {
 fn order_four_leaves_gaps_at_chain_ends_that_order_two_does_not() {
     let draw = |order| {
         let opts = MeshOptions {
-            order,
-            graph: GraphKind::Directed,
+            order: PerKind::uniform(order),
+            graph: PerKind::uniform(GraphKind::Directed),
             ..MeshOptions::default()
         };
         draw_mesh(&fixture("bunny-npm.obj"), &opts).unwrap().drawing
@@ -252,7 +253,7 @@ fn a_sphere_behind_a_cube_loses_its_hidden_outline() {
 #[test]
 fn identical_seeds_give_identical_bytes_whatever_the_thread_count() {
     let opts = |seed| MeshOptions {
-        graph: GraphKind::Directed,
+        graph: PerKind::uniform(GraphKind::Directed),
         seed,
         hidden: true,
         ..MeshOptions::default()
@@ -564,4 +565,88 @@ fn the_command_line_takes_percentiles_and_the_sixth_kind() {
     ]);
     assert!(!bad.status.success());
     assert!(common::stderr(&bad).contains("0..=100"));
+}
+
+#[test]
+fn order_and_graph_can_differ_per_kind() {
+    // Order 4 drops the cube's one-edge crease chains (fewer than m points);
+    // crease=2 keeps them while the outline stays a closed order-4 loop.
+    let diag = view(45.0, 35.264_389_682_754_654);
+    let mut order = PerKind::uniform(4);
+    let draw = |order: &PerKind<usize>| {
+        let opts = MeshOptions {
+            view: diag,
+            order: order.clone(),
+            ..MeshOptions::default()
+        };
+        draw_mesh(&fixture("cube-blender.obj"), &opts)
+            .unwrap()
+            .drawing
+    };
+    assert_eq!(draw(&order).strokes_of(LineKind::Crease, true).count(), 0);
+    order.kinds.insert(LineKind::Crease, 2);
+    let d = draw(&order);
+    let creases: usize = d
+        .strokes_of(LineKind::Crease, true)
+        .map(|s| s.curve.segments().count())
+        .sum();
+    assert_eq!(creases, 3, "order 2: one line segment per crease edge");
+    let outline: Vec<_> = d.strokes_of(LineKind::Silhouette, true).collect();
+    assert!(outline.len() == 1 && outline[0].closed);
+    assert!(outline[0].curve.segments().count() >= 6);
+
+    // Directed silhouettes only: more silhouette chains, caps untouched in kind.
+    let m = mesh("bunny-npm.obj");
+    let chains_of = |graph: PerKind<GraphKind>| {
+        let a = analyse(
+            &m,
+            &MeshOptions {
+                graph,
+                ..MeshOptions::default()
+            },
+        )
+        .unwrap();
+        chains(&a, LineKind::Silhouette).len()
+    };
+    let mut g = PerKind::uniform(GraphKind::Undirected);
+    let undirected = chains_of(g.clone());
+    g.kinds.insert(LineKind::Silhouette, GraphKind::Directed);
+    assert!(chains_of(g) > undirected);
+}
+
+#[test]
+fn a_style_file_sets_order_and_graph_per_kind_and_the_command_line_wins() {
+    let dir = tempfile::tempdir().unwrap();
+    let style = dir.path().join("s.toml");
+    std::fs::write(&style, "[kinds.crease]\norder = 2\ngraph = \"directed\"\n").unwrap();
+    let out = dir.path().join("c.svg");
+    let cube = fixture("cube-blender.obj");
+    let run = |order: &str| {
+        let args = [
+            "mesh",
+            common::s(&cube),
+            "-o",
+            common::s(&out),
+            "--view",
+            "45,35.264389682754654",
+            "--order",
+            order,
+            "--style",
+            common::s(&style),
+        ];
+        let o = common::fewlines(&args);
+        assert!(o.status.success(), "{}", common::stderr(&o));
+        std::fs::read_to_string(&out).unwrap()
+    };
+    let svg = run("4");
+    assert!(
+        svg.contains("id=\"lines-crease\""),
+        "the style's crease=2 keeps them"
+    );
+    assert!(svg.contains("&quot;crease&quot;:2"), "recorded per kind");
+    let svg = run("4,crease=4");
+    assert!(
+        !svg.contains("id=\"lines-crease\""),
+        "the command line wins"
+    );
 }

@@ -163,8 +163,10 @@ fn random_mesh_drawing(rng: &mut XorShift) -> Drawing {
     o.view.width = 32 + rng.below(200) as u32;
     o.view.height = 32 + rng.below(200) as u32;
     o.hidden = rng.below(2) == 0;
-    o.order = 2 + rng.below(5);
-    o.graph = [GraphKind::Undirected, GraphKind::Directed][rng.below(2)];
+    o.order = fewlines::mesh::PerKind::uniform(2 + rng.below(5));
+    o.graph = fewlines::mesh::PerKind::uniform(
+        [GraphKind::Undirected, GraphKind::Directed][rng.below(2)],
+    );
     o.seed = rng.next();
     let r = draw_mesh_bytes(obj.as_bytes(), "r.obj", &o).unwrap();
     r.drawing

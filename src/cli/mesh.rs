@@ -2,15 +2,17 @@
 //! triangle mesh (mesh paper, "A Few Good Lines").
 
 use fewlines::mesh::{
-    draw_mesh, Estimator, GraphKind, MeshOptions, ModelScale, Threshold, Units, MESH_KINDS,
+    draw_mesh, per_kind::kind_named, Estimator, GraphKind, MeshOptions, ModelScale, PerKindArg,
+    Threshold, Units, MESH_KINDS,
 };
 use fewlines::render::PhysicalSize;
+use fewlines::style::spec::StyleSpec;
 use fewlines::LineKind;
 use std::path::PathBuf;
 
 /// Arguments of `fewlines mesh`. Symbols are the paper's; R is the distance
 /// from the bounding-box centre to the farthest vertex. Each option is an
-/// `Option` laid over `MeshOptions::default()` ([`MeshArgs::options`]),
+/// `Option` laid over `MeshOptions::default()` ([`MeshArgs::options_with_style`]),
 /// where the defaults are written.
 #[derive(clap::Args, Debug, Clone)]
 pub struct MeshArgs {
@@ -77,16 +79,19 @@ pub struct MeshArgs {
     #[arg(long, value_name = "S")]
     pub prune_strength: Option<f32>,
     /// Chaining graphs G (§3.2): undirected (fewer, longer chains) or directed
-    /// (random edge directions: more, shorter chains, a looser drawing).
-    #[arg(long, value_enum)]
-    pub graph: Option<GraphArg>,
+    /// (random edge directions: more, shorter chains, a looser drawing); for
+    /// every kind, or per kind as KIND=G,… (e.g. crease=directed).
+    #[arg(long, value_name = "G|KIND=G,…", value_parser = parse_graph)]
+    pub graph: Option<PerKindArg<GraphKind>>,
     /// Seed of the random generator behind every chaining choice (§3.2).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// B-spline order m (§3.4), degree m − 1: higher orders pull the strokes
-    /// in at their ends (gaps, enclosures) and drop chains shorter than m.
-    #[arg(long, value_parser = clap::value_parser!(u8).range(2..=6))]
-    pub order: Option<u8>,
+    /// B-spline order m (§3.4), 2..6, degree m − 1: higher orders pull the
+    /// strokes in at their ends (gaps, enclosures) and drop chains shorter
+    /// than m; for every kind, or per kind as KIND=M,… (e.g.
+    /// silhouette=4,crease=2).
+    #[arg(long, value_name = "M|KIND=M,…", value_parser = parse_order)]
+    pub order: Option<PerKindArg<usize>>,
     /// Depth-test offset δ along the vertex normal (§3.5), in units of R.
     #[arg(long)]
     pub offset: Option<f64>,
@@ -141,15 +146,6 @@ pub enum CurvatureArg {
     Tensor,
 }
 
-/// `--graph` values.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GraphArg {
-    /// Undirected graphs.
-    Undirected,
-    /// Directed graphs with random edge directions.
-    Directed,
-}
-
 /// A parsed `--features` list.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FeatureList(pub Vec<LineKind>);
@@ -180,6 +176,27 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
             .ok_or_else(|| format!("`{x}`: a side must be 1..=16384"))
     };
     Ok((num(a)?, num(b)?))
+}
+
+fn parse_order(s: &str) -> Result<PerKindArg<usize>, String> {
+    PerKindArg::parse(s, |v| {
+        v.parse::<usize>()
+            .ok()
+            .filter(|m| (2..=6).contains(m))
+            .ok_or_else(|| format!("`{v}`: an order is 2..=6"))
+    })
+}
+
+fn parse_graph_kind(v: &str) -> Result<GraphKind, String> {
+    match v {
+        "undirected" => Ok(GraphKind::Undirected),
+        "directed" => Ok(GraphKind::Directed),
+        _ => Err(format!("`{v}`: use directed or undirected")),
+    }
+}
+
+fn parse_graph(s: &str) -> Result<PerKindArg<GraphKind>, String> {
+    PerKindArg::parse(s, parse_graph_kind)
 }
 
 fn parse_threshold(s: &str) -> Result<Threshold, String> {
@@ -215,10 +232,28 @@ fn parse_features(s: &str) -> Result<FeatureList, String> {
 }
 
 impl MeshArgs {
-    /// The library options these arguments stand for: the defaults with
-    /// every option given put in its place (checked by the library).
-    pub fn options(&self) -> MeshOptions {
+    /// The library options these arguments stand for: the defaults, then
+    /// the style's per-kind `order` and `graph` (`[kinds.KIND]`), then every
+    /// option given (checked by the library). The command line's `KIND=`
+    /// entries win over the style's; a bare value sets the kinds neither
+    /// names.
+    pub fn options_with_style(&self, style: &StyleSpec) -> MeshOptions {
         let mut o = MeshOptions::default();
+        for (name, k) in &style.kinds {
+            let Some(kind) = kind_named(name) else {
+                continue;
+            };
+            if let Some(m) = k.order {
+                o.order.kinds.insert(kind, usize::from(m));
+            }
+            if let Some(g) = k.graph.as_deref().and_then(|g| parse_graph_kind(g).ok()) {
+                o.graph.kinds.insert(kind, g);
+            }
+        }
+        self.options_over(o)
+    }
+
+    fn options_over(&self, mut o: MeshOptions) -> MeshOptions {
         if let Some((az, el)) = self.view {
             (o.view.azimuth, o.view.elevation) = (az, el);
         }
@@ -239,14 +274,11 @@ impl MeshArgs {
                 CurvatureArg::Tensor => Estimator::Tensor,
             };
         }
-        if let Some(g) = self.graph {
-            o.graph = match g {
-                GraphArg::Undirected => GraphKind::Undirected,
-                GraphArg::Directed => GraphKind::Directed,
-            };
+        if let Some(g) = &self.graph {
+            g.apply(&mut o.graph);
         }
-        if let Some(m) = self.order {
-            o.order = usize::from(m);
+        if let Some(m) = &self.order {
+            m.apply(&mut o.order);
         }
         overlay_given!(self, o;
             crease,
@@ -277,7 +309,7 @@ impl MeshArgs {
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     let settings = args.out.settings();
     let mut out = super::output::OutputArgs::resolve(&settings)?;
-    let mut result = draw_mesh(&args.input, &args.options())?;
+    let mut result = draw_mesh(&args.input, &args.options_with_style(&out.style.spec))?;
     if let Some(s) = result.mm_per_px {
         out.size = match out.size {
             PhysicalSize::Page(w, h) => PhysicalSize::PageAtScale(w, h, s),
@@ -349,6 +381,12 @@ mod tests {
             vec![LineKind::Suggestive]
         );
         assert_eq!(parse_threshold("97%").unwrap(), Threshold::Percentile(97.0));
+        let o = parse_order("silhouette=4,crease=2").unwrap();
+        assert_eq!(o.kinds[&LineKind::Silhouette], 4);
+        assert!(parse_order("7").is_err() && parse_order("cap=1").is_err());
+        let g = parse_graph("crease=directed").unwrap();
+        assert_eq!(g.kinds[&LineKind::Crease], GraphKind::Directed);
+        assert!(parse_graph("crease=sideways").is_err());
         assert!(parse_features("ridge").is_err());
     }
 }

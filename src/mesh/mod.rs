@@ -29,6 +29,7 @@ pub mod features;
 pub mod halfedge;
 pub mod input;
 pub mod load;
+pub mod per_kind;
 pub mod prune;
 pub mod rng;
 pub mod smooth;
@@ -47,6 +48,7 @@ pub use camera::{Camera, View};
 pub use chain::{Chain, GraphKind};
 pub use curvature::Estimator;
 pub use input::sniff::Format;
+pub use per_kind::{PerKind, PerKindArg};
 pub use threshold::Threshold;
 pub use trimesh::{LoadReport, Part, TriMesh};
 pub use units::{ModelScale, Units};
@@ -109,12 +111,13 @@ pub struct MeshOptions {
     /// Cap, pit and suggestive chains whose mean ratio to their threshold
     /// is under this are dropped (default 1.1).
     pub prune_strength: f32,
-    /// Undirected or directed chaining graphs (default undirected).
-    pub graph: GraphKind,
+    /// Undirected or directed chaining graphs, per kind (default
+    /// undirected for all).
+    pub graph: PerKind<GraphKind>,
     /// Seed of the one random generator (default 0).
     pub seed: u64,
-    /// B-spline order m, 2..=6 (default 3).
-    pub order: usize,
+    /// B-spline order m, 2..=6, per kind (default 3 for all).
+    pub order: PerKind<usize>,
     /// §3.5 depth-test offset δ along the vertex normal, in units of R
     /// (default 0.005).
     pub offset: f64,
@@ -160,9 +163,9 @@ impl Default for MeshOptions {
             suggestive_threshold: Threshold::Percentile(50.0),
             prune_length: 0.07,
             prune_strength: 1.1,
-            graph: GraphKind::Undirected,
+            graph: PerKind::uniform(GraphKind::Undirected),
             seed: 0,
-            order: 3,
+            order: PerKind::uniform(3),
             offset: 0.005,
             hidden: false,
             min_weight: 0.25,
@@ -198,8 +201,8 @@ impl MeshOptions {
         if !(0.0 <= lo && lo <= hi && hi <= 180.0) {
             return bad(format!("--crease {lo},{hi}: need 0 <= min <= max <= 180"));
         }
-        if !(2..=6).contains(&self.order) {
-            return bad(format!("--order {}: must be 2..=6", self.order));
+        if let Some(m) = self.order.values().find(|m| !(2..=6).contains(m)) {
+            return bad(format!("--order {m}: must be 2..=6"));
         }
         for (name, t) in [
             ("cap-threshold", self.cap_threshold),
@@ -428,7 +431,7 @@ pub fn analyse_with_camera(
                 .map(|(e, _)| e.v)
                 .collect(),
         };
-        let built = chain::build_all_chains(&edges, opts.graph, &mut rng);
+        let built = chain::build_all_chains(&edges, opts.graph.get(kind), &mut rng);
         let (kept, dropped) = match kind {
             LineKind::Cap => prune::prune(
                 built,
@@ -701,9 +704,9 @@ pub fn render(
 /// B-spline applied to the relative weights as the width profile.
 fn make_stroke(kind: LineKind, run: &Run, w_ref: f32, opts: &MeshOptions) -> Option<Stroke> {
     let curve = if run.closed {
-        uniform_bspline_closed(&run.points, opts.order)
+        uniform_bspline_closed(&run.points, opts.order.get(kind))
     } else {
-        uniform_bspline(&run.points, opts.order)
+        uniform_bspline(&run.points, opts.order.get(kind))
     };
     if curve.is_empty() {
         return None;
@@ -713,7 +716,7 @@ fn make_stroke(kind: LineKind, run: &Run, w_ref: f32, opts: &MeshOptions) -> Opt
         .iter()
         .map(|&x| weight::relative(x, w_ref, opts.min_weight))
         .collect();
-    let profile = uniform_bspline_values(&rel, opts.order, run.closed, 2)
+    let profile = uniform_bspline_values(&rel, opts.order.get(kind), run.closed, 2)
         .into_iter()
         .map(|x| x as f32)
         .collect();
@@ -765,7 +768,7 @@ mod tests {
         o.view.azimuth = -45.0;
         o.view.width = 640;
         o.features = vec![LineKind::Silhouette, LineKind::Pit];
-        o.graph = GraphKind::Directed;
+        o.graph = PerKind::uniform(GraphKind::Directed);
         let v = serde_json::to_value(&o).unwrap();
         assert_eq!(v["view"], serde_json::json!([-45.0, 20.0]));
         assert_eq!(v["size"], serde_json::json!([640, 1024]));
@@ -780,6 +783,13 @@ mod tests {
             serde_json::from_value(serde_json::json!({"fov": 50.0})).unwrap();
         assert_eq!(partial.view.fov, 50.0);
         assert_eq!(partial.view.width, 1024);
-        assert_eq!(partial.order, 3);
+        assert_eq!(partial.order, PerKind::uniform(3));
+        o.order.kinds.insert(LineKind::Silhouette, 4);
+        let v = serde_json::to_value(&o).unwrap();
+        assert_eq!(
+            v["order"],
+            serde_json::json!({"default": 3, "silhouette": 4})
+        );
+        assert_eq!(serde_json::from_value::<MeshOptions>(v).unwrap(), o);
     }
 }

@@ -155,6 +155,11 @@ pub struct KindSpec {
     pub colour: Option<String>,
     /// Another dash pattern.
     pub dash: Option<Vec<f64>>,
+    /// Mesh kinds only: the B-spline order m, 2..=6 (`--order KIND=M`).
+    pub order: Option<u8>,
+    /// Mesh kinds only: the chaining graph, `directed` or `undirected`
+    /// (`--graph KIND=G`).
+    pub graph: Option<String>,
 }
 
 /// A whole style file.
@@ -365,6 +370,15 @@ impl StyleSpec {
             if let Some(d) = &k.dash {
                 check_dash(d).map_err(|m| (key("dash"), m))?;
             }
+            if k.order.is_some_and(|m| !(2..=6).contains(&m)) {
+                return Err((key("order"), "expected a B-spline order 2..=6".into()));
+            }
+            if k.graph
+                .as_deref()
+                .is_some_and(|g| g != "directed" && g != "undirected")
+            {
+                return Err((key("graph"), "expected directed or undirected".into()));
+            }
         }
         Ok(())
     }
@@ -481,6 +495,12 @@ mod tests {
         assert_eq!((e.line, e.key.as_str()), (3, "opacity.gamma"), "{e}");
         let e = StyleSpec::parse("passes = 3\njitter = -1\n").unwrap_err();
         assert_eq!((e.line, e.key.as_str()), (2, "jitter"), "{e}");
+        let e = StyleSpec::parse("[kinds.crease]\norder = 9\n").unwrap_err();
+        assert_eq!(e.key, "kinds.crease.order");
+        let e = StyleSpec::parse("[kinds.crease]\ngraph = \"loose\"\n").unwrap_err();
+        assert_eq!(e.key, "kinds.crease.graph");
+        let ok = StyleSpec::parse("[kinds.silhouette]\norder = 4\ngraph = \"directed\"\n").unwrap();
+        assert_eq!(ok.kinds["silhouette"].order, Some(4));
         let e = StyleSpec::parse("[kinds.crease]\ncolour = \"red\"\n").unwrap_err();
         assert_eq!((e.line, e.key.as_str()), (2, "kinds.crease.colour"), "{e}");
         let e = StyleSpec::parse("[kinds.ridge]\nwidth = 1\n").unwrap_err();
