@@ -650,3 +650,51 @@ fn a_style_file_sets_order_and_graph_per_kind_and_the_command_line_wins() {
         "the command line wins"
     );
 }
+
+#[test]
+fn the_ribbon_weight_keeps_outlines_and_thins_lines_seen_face_on() {
+    use fewlines::mesh::weight::WeightMode;
+    let mean_profile = |file: &str, v: View, kind: LineKind, weight: WeightMode| {
+        let opts = MeshOptions {
+            view: v,
+            weight,
+            order: PerKind::uniform(2),
+            ..MeshOptions::default()
+        };
+        let d = draw_mesh(&fixture(file), &opts).unwrap().drawing;
+        let p: Vec<f32> = d
+            .strokes_of(kind, true)
+            .flat_map(|s| s.profile.iter().copied())
+            .collect();
+        assert!(!p.is_empty(), "{file}: no {kind:?} strokes");
+        p.iter().sum::<f32>() / p.len() as f32
+    };
+    // A sphere's outline has its normals square to the line of sight.
+    let sv = view(30.0, 20.0);
+    let (s, r) = (
+        mean_profile(
+            "uvsphere-blender.obj",
+            sv,
+            LineKind::Silhouette,
+            WeightMode::Screen,
+        ),
+        mean_profile(
+            "uvsphere-blender.obj",
+            sv,
+            LineKind::Silhouette,
+            WeightMode::Ribbon,
+        ),
+    );
+    assert!(
+        (r / s - 1.0).abs() < 0.15,
+        "outline: screen {s}, ribbon {r}"
+    );
+    // The cube's three front creases meet at the corner whose normal points
+    // at the eye: their ribbons are seen nearly edge on there.
+    let cv = view(45.0, 35.264_389_682_754_654);
+    let (s, r) = (
+        mean_profile("cube-blender.obj", cv, LineKind::Crease, WeightMode::Screen),
+        mean_profile("cube-blender.obj", cv, LineKind::Crease, WeightMode::Ribbon),
+    );
+    assert!(r < 0.9 * s, "creases: screen {s}, ribbon {r}");
+}

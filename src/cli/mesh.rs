@@ -1,6 +1,7 @@
 //! `fewlines mesh IN.obj -o OUT.svg`: a suggestive line drawing of a
 //! triangle mesh (mesh paper, "A Few Good Lines").
 
+use fewlines::mesh::weight::WeightMode;
 use fewlines::mesh::{
     draw_mesh, per_kind::kind_named, Estimator, GraphKind, MeshOptions, ModelScale, PerKindArg,
     Threshold, Units, MESH_KINDS,
@@ -98,6 +99,11 @@ pub struct MeshArgs {
     /// Keep occluded lines, in the SVG `hidden` layer.
     #[arg(long)]
     pub hidden: bool,
+    /// Line weight (§3.3): screen = width from |w| whatever the line's angle
+    /// to the view; ribbon = the paper's ribbon v + |w|N as the camera sees
+    /// it (lines facing the viewer thin to ε).
+    #[arg(long, value_enum, value_name = "MODE")]
+    pub weight: Option<WeightArg>,
     /// Minimum relative line weight ε (§3.3), 0..1.
     #[arg(long)]
     pub min_weight: Option<f64>,
@@ -144,6 +150,15 @@ pub enum CurvatureArg {
     Nomura,
     /// Principal curvatures from curvature tensors (Rusinkiewicz).
     Tensor,
+}
+
+/// `--weight` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WeightArg {
+    /// Screen-space width.
+    Screen,
+    /// The paper's ribbon seen through the camera.
+    Ribbon,
 }
 
 /// A parsed `--features` list.
@@ -272,6 +287,12 @@ impl MeshArgs {
                 CurvatureArg::Turk => Estimator::Turk,
                 CurvatureArg::Nomura => Estimator::Nomura,
                 CurvatureArg::Tensor => Estimator::Tensor,
+            };
+        }
+        if let Some(w) = self.weight {
+            o.weight = match w {
+                WeightArg::Screen => WeightMode::Screen,
+                WeightArg::Ribbon => WeightMode::Ribbon,
             };
         }
         if let Some(g) = &self.graph {

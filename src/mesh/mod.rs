@@ -123,6 +123,9 @@ pub struct MeshOptions {
     pub offset: f64,
     /// Keep occluded runs as hidden strokes (default false).
     pub hidden: bool,
+    /// Screen-space width or the paper's ribbon seen by the camera
+    /// (default screen).
+    pub weight: weight::WeightMode,
     /// ε: the smallest relative weight (default 0.25).
     pub min_weight: f64,
     /// Stroke width in px at relative weight 1 (default 3).
@@ -168,6 +171,7 @@ impl Default for MeshOptions {
             order: PerKind::uniform(3),
             offset: 0.005,
             hidden: false,
+            weight: weight::WeightMode::Screen,
             min_weight: 0.25,
             weight_scale: 3.0,
             supersample: 2,
@@ -588,6 +592,7 @@ pub fn render(
         camera: cam,
         zbuffer: &zb,
         offset: opts.offset * a.bounds.1,
+        ref_depth: cam.to_camera(a.bounds.0)[2],
     };
     let vertex_parts = if opts.parts {
         mesh.vertex_parts()
@@ -714,7 +719,11 @@ fn make_stroke(kind: LineKind, run: &Run, w_ref: f32, opts: &MeshOptions) -> Opt
     let rel: Vec<f64> = run
         .weights
         .iter()
-        .map(|&x| weight::relative(x, w_ref, opts.min_weight))
+        .zip(&run.facing)
+        .map(|(&x, &f)| match opts.weight {
+            weight::WeightMode::Screen => weight::relative(x, w_ref, opts.min_weight),
+            weight::WeightMode::Ribbon => weight::ribbon(x, f, w_ref, opts.min_weight),
+        })
         .collect();
     let profile = uniform_bspline_values(&rel, opts.order.get(kind), run.closed, 2)
         .into_iter()

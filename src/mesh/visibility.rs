@@ -24,6 +24,11 @@ pub struct Run {
     pub points: Vec<Point>,
     /// |w| at each point (interpolated at the ends).
     pub weights: Vec<f32>,
+    /// How much of the paper's ribbon v + |w|N (§3.3) the camera sees at
+    /// each point, relative to a ribbon square to the line of sight at the
+    /// depth of the centre: |N − (N·d)d| · z_c / z, d the unit line of
+    /// sight, z the point's depth (1 for orthographic depth).
+    pub facing: Vec<f32>,
     /// The whole closed chain, visible or hidden as one loop.
     pub closed: bool,
     /// Not occluded.
@@ -44,6 +49,9 @@ pub struct Scene<'a> {
     pub zbuffer: &'a DepthBuffer,
     /// World-space offset δ·R.
     pub offset: f64,
+    /// Camera depth z_c of the mesh's centre, the depth at which a ribbon
+    /// square to the line of sight keeps its width.
+    pub ref_depth: f64,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -63,6 +71,30 @@ impl Scene<'_> {
         let p = self.pos(v);
         let n = self.normals[v as usize];
         [0, 1, 2].map(|i| p[i] + self.offset * f64::from(n[i]))
+    }
+
+    /// [`Run::facing`] at `p` with (unnormalised) normal `n` and depth `z`.
+    fn facing(&self, p: [f64; 3], n: [f64; 3], z: f64) -> f32 {
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if len == 0.0 {
+            return 0.0;
+        }
+        let d = if self.camera.ortho {
+            self.camera.forward
+        } else {
+            let e = self.camera.eye;
+            let r = [p[0] - e[0], p[1] - e[1], p[2] - e[2]];
+            let l = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt().max(1e-300);
+            r.map(|c| c / l)
+        };
+        let nd = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]) / len;
+        let side = (1.0 - nd * nd).max(0.0).sqrt();
+        let depth = if self.camera.ortho || z <= 0.0 {
+            1.0
+        } else {
+            self.ref_depth / z
+        };
+        (side * depth) as f32
     }
 
     fn state(&self, q: [f64; 3]) -> State {
@@ -137,9 +169,10 @@ pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
                 return Vec::new();
             }
             return run_points(chain, scene, 0.0, n as f64)
-                .map(|(points, weights)| Run {
+                .map(|(points, weights, facing)| Run {
                     points,
                     weights,
+                    facing,
                     closed: true,
                     visible: st == State::Visible,
                 })
@@ -163,9 +196,10 @@ pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
         .into_iter()
         .filter(|g| g.2 == State::Visible || (keep_hidden && g.2 == State::Hidden))
         .filter_map(|(a, b, st)| {
-            run_points(chain, scene, a, b).map(|(points, weights)| Run {
+            run_points(chain, scene, a, b).map(|(points, weights, facing)| Run {
                 points,
                 weights,
+                facing,
                 closed: false,
                 visible: st == State::Visible,
             })
@@ -173,12 +207,13 @@ pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
         .collect()
 }
 
-/// Screen points and weights of the chain between parameters `a < b`
-/// (they may pass the end of a closed chain, or start before 0).
-fn run_points(chain: &Chain, scene: &Scene, a: f64, b: f64) -> Option<(Vec<Point>, Vec<f32>)> {
+/// Screen points, weights and ribbon facing of the chain between
+/// parameters `a < b` (they may pass the end of a closed chain, or start
+/// before 0).
+fn run_points(chain: &Chain, scene: &Scene, a: f64, b: f64) -> Option<Triple> {
     let v = &chain.vertices;
     let n = v.len();
-    let at = |u: f64| -> Option<(Point, f32)> {
+    let at = |u: f64| -> Option<(Point, f32, f32)> {
         let seg = u.floor();
         let t = u - seg;
         let i = (seg as isize).rem_euclid(n as isize) as usize;
@@ -193,21 +228,29 @@ fn run_points(chain: &Chain, scene: &Scene, a: f64, b: f64) -> Option<(Vec<Point
             scene.curvature[v[i] as usize],
             scene.curvature[v[j] as usize],
         );
-        Some((Point::new(q[0], q[1]), (wi + t as f32 * (wj - wi)).abs()))
+        let (ni, nj) = (scene.normals[v[i] as usize], scene.normals[v[j] as usize]);
+        let nrm = [0, 1, 2].map(|k| f64::from(ni[k]) + t * f64::from(nj[k] - ni[k]));
+        Some((
+            Point::new(q[0], q[1]),
+            (wi + t as f32 * (wj - wi)).abs(),
+            scene.facing(p, nrm, q[2]),
+        ))
     };
     let mut points = Vec::new();
     let mut weights = Vec::new();
-    let mut push = |pw: Option<(Point, f32)>| -> Option<()> {
-        let (p, w) = pw?;
+    let mut facing = Vec::new();
+    let mut push = |pw: Option<(Point, f32, f32)>| -> Option<()> {
+        let (p, w, f) = pw?;
         points.push(p);
         weights.push(w);
+        facing.push(f);
         Some(())
     };
     if chain.closed && a == 0.0 && b == n as f64 {
         for i in 0..n {
             push(at(i as f64))?;
         }
-        return Some((points, weights));
+        return Some((points, weights, facing));
     }
     push(at(a))?;
     let mut k = a.floor() + 1.0;
@@ -216,8 +259,11 @@ fn run_points(chain: &Chain, scene: &Scene, a: f64, b: f64) -> Option<(Vec<Point
         k += 1.0;
     }
     push(at(b))?;
-    Some((points, weights))
+    Some((points, weights, facing))
 }
+
+/// Points, weights and facing of a run.
+type Triple = (Vec<Point>, Vec<f32>, Vec<f32>);
 
 #[cfg(test)]
 mod tests {
@@ -272,6 +318,7 @@ mod tests {
             camera: &cam,
             zbuffer: &zb,
             offset: 0.01,
+            ref_depth: 10.0,
         };
         let chain = Chain {
             vertices: vec![0, 1, 2, 3],
@@ -286,6 +333,8 @@ mod tests {
         assert_eq!(r.len(), 1);
         assert_eq!(r[0].points.len(), 4);
         assert!(r[0].visible);
+        // Normals toward the eye: the ribbon is seen edge on.
+        assert!(r[0].facing.iter().all(|&f| f < 1e-6), "{:?}", r[0].facing);
     }
 
     #[test]
