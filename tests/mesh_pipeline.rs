@@ -195,7 +195,11 @@ fn order_four_leaves_gaps_at_chain_ends_that_order_two_does_not() {
     let g2 = end_gaps(&d2);
     let g4 = end_gaps(&d4);
     assert!(!g2.is_empty() && !g4.is_empty());
-    assert!(g2.iter().all(|&g| g < 1e-9), "order 2 reaches its ends");
+    // Order 2 reaches its ends: exactly at chain ends, and within the
+    // perspective difference between the 3D and the screen interpolation
+    // where an occlusion cuts the chain's polyline.
+    let worst = g2.iter().cloned().fold(0.0, f64::max);
+    assert!(worst < 0.05, "order 2 end gap {worst} px");
     let mean4 = g4.iter().sum::<f64>() / g4.len() as f64;
     assert!(mean4 > 1.0, "order 4 mean end gap {mean4} px");
     // Order 4 also drops chains shorter than 4 vertices.
@@ -697,4 +701,33 @@ fn the_ribbon_weight_keeps_outlines_and_thins_lines_seen_face_on() {
         mean_profile("cube-blender.obj", cv, LineKind::Crease, WeightMode::Ribbon),
     );
     assert!(r < 0.9 * s, "creases: screen {s}, ribbon {r}");
+}
+
+#[test]
+fn strokes_fitted_on_whole_chains_cut_cleanly_at_occlusions() {
+    // The sphere's outline is one closed chain; the cube hides part of it,
+    // so its visible run has two occlusion cuts and no chain end.
+    let gaps = |fit| {
+        let opts = MeshOptions {
+            view: view(0.0, 0.0),
+            features: vec![LineKind::Silhouette],
+            order: PerKind::uniform(4),
+            fit,
+            ..MeshOptions::default()
+        };
+        let d = draw_mesh(&fixture("sphere-behind-cube.obj"), &opts)
+            .unwrap()
+            .drawing;
+        end_gaps(&d)
+    };
+    let chain = gaps(fewlines::mesh::FitMode::Chain);
+    let run = gaps(fewlines::mesh::FitMode::Run);
+    assert!(!chain.is_empty() && !run.is_empty());
+    let worst = chain.iter().cloned().fold(0.0, f64::max);
+    assert!(worst < 0.5, "a clean cut: end gap {worst} px");
+    let mean = run.iter().sum::<f64>() / run.len() as f64;
+    assert!(
+        mean > 1.0,
+        "fitted per run, each cut gets a Fig. 9 gap ({mean} px)"
+    );
 }

@@ -2,6 +2,7 @@
 //! triangle mesh (mesh paper, "A Few Good Lines").
 
 use fewlines::mesh::weight::WeightMode;
+use fewlines::mesh::FitMode;
 use fewlines::mesh::{
     draw_mesh, per_kind::kind_named, Estimator, GraphKind, MeshOptions, ModelScale, PerKindArg,
     Threshold, Units, MESH_KINDS,
@@ -99,6 +100,11 @@ pub struct MeshArgs {
     /// Keep occluded lines, in the SVG `hidden` layer.
     #[arg(long)]
     pub hidden: bool,
+    /// What each stroke's B-spline is fitted to: chain = the whole chain, cut
+    /// where visibility changes (occlusions cut cleanly, Fig. 9 gaps only
+    /// at chain ends); run = each visible run on its own.
+    #[arg(long, value_enum, value_name = "MODE")]
+    pub fit: Option<FitArg>,
     /// Line weight (§3.3): screen = width from |w| whatever the line's angle
     /// to the view; ribbon = the paper's ribbon v + |w|N as the camera sees
     /// it (lines facing the viewer thin to ε).
@@ -150,6 +156,15 @@ pub enum CurvatureArg {
     Nomura,
     /// Principal curvatures from curvature tensors (Rusinkiewicz).
     Tensor,
+}
+
+/// `--fit` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FitArg {
+    /// The whole chain, cut to each run.
+    Chain,
+    /// Each run on its own.
+    Run,
 }
 
 /// `--weight` values.
@@ -287,6 +302,12 @@ impl MeshArgs {
                 CurvatureArg::Turk => Estimator::Turk,
                 CurvatureArg::Nomura => Estimator::Nomura,
                 CurvatureArg::Tensor => Estimator::Tensor,
+            };
+        }
+        if let Some(f) = self.fit {
+            o.fit = match f {
+                FitArg::Chain => FitMode::Chain,
+                FitArg::Run => FitMode::Run,
             };
         }
         if let Some(w) = self.weight {

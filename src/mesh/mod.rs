@@ -26,6 +26,7 @@ pub mod camera;
 pub mod chain;
 pub mod curvature;
 pub mod features;
+pub mod fit;
 pub mod halfedge;
 pub mod input;
 pub mod load;
@@ -53,7 +54,9 @@ pub use threshold::Threshold;
 pub use trimesh::{LoadReport, Part, TriMesh};
 pub use units::{ModelScale, Units};
 
-use crate::curve::bspline::{uniform_bspline, uniform_bspline_closed, uniform_bspline_values};
+use crate::curve::bspline::{
+    span_count, uniform_bspline, uniform_bspline_closed, uniform_bspline_values,
+};
 use crate::{
     Drawing, Error, LineKind, PartLayers, Provenance, Result, SourceImage, Stroke, StrokeAttributes,
 };
@@ -123,6 +126,10 @@ pub struct MeshOptions {
     pub offset: f64,
     /// Keep occluded runs as hidden strokes (default false).
     pub hidden: bool,
+    /// Fit each stroke's B-spline to its whole chain and cut it where
+    /// visibility changes, or to each visible run on its own (default
+    /// chain; see [`fit`]).
+    pub fit: FitMode,
     /// Screen-space width or the paper's ribbon seen by the camera
     /// (default screen).
     pub weight: weight::WeightMode,
@@ -171,6 +178,7 @@ impl Default for MeshOptions {
             order: PerKind::uniform(3),
             offset: 0.005,
             hidden: false,
+            fit: FitMode::Chain,
             weight: weight::WeightMode::Screen,
             min_weight: 0.25,
             weight_scale: 3.0,
@@ -265,6 +273,17 @@ impl MeshOptions {
             max_line_bytes: self.max_line_bytes,
         }
     }
+}
+
+/// What a stroke's B-spline is fitted to (`--fit`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FitMode {
+    /// The whole chain, cut where visibility changes ([`fit`]).
+    Chain,
+    /// Each visible run on its own: every occlusion gets Fig. 9 end gaps,
+    /// and runs shorter than m vanish.
+    Run,
 }
 
 /// n_c and l_c of one feature type (Fig. 11), before visibility.
@@ -608,17 +627,18 @@ pub fn render(
         };
         vertex_parts.as_ref().map_or(0, |of| of[v])
     };
-    let runs: Vec<(LineKind, Vec<(u32, Run)>)> = if in_view {
+    let runs: Vec<(LineKind, Vec<PartRun>)> = if in_view {
         a.chains
             .iter()
             .map(|(kind, chains)| {
                 let r = chains
                     .par_iter()
-                    .flat_map_iter(|c| {
+                    .enumerate()
+                    .flat_map_iter(|(i, c)| {
                         let p = part_of(c);
                         visibility::split_runs(c, &scene, opts.hidden)
                             .into_iter()
-                            .map(move |r| (p, r))
+                            .map(move |r| (p, i, r))
                     })
                     .collect();
                 (*kind, r)
@@ -630,7 +650,7 @@ pub fn render(
     };
     let all_w: Vec<f32> = runs
         .iter()
-        .flat_map(|(_, r)| r.iter().flat_map(|(_, r)| r.weights.iter().copied()))
+        .flat_map(|(_, r)| r.iter().flat_map(|(_, _, r)| r.weights.iter().copied()))
         .collect();
     let w_ref = weight::reference(&all_w);
     let mut strokes = Vec::new();
@@ -639,7 +659,9 @@ pub fn render(
     for (((kind, chains), (_, runs)), &pruned) in a.chains.iter().zip(&runs).zip(&a.pruned) {
         let (made, parts): (Vec<Stroke>, Vec<u32>) = runs
             .par_iter()
-            .filter_map(|(p, r)| make_stroke(*kind, r, w_ref, opts).map(|s| (s, *p)))
+            .filter_map(|(p, i, r)| {
+                make_stroke(*kind, &chains[*i], r, &scene, w_ref, opts).map(|s| (s, *p))
+            })
             .unzip();
         stroke_parts.extend(parts);
         let (n_c, l_c) = chain::chain_stats(chains);
@@ -705,30 +727,75 @@ pub fn render(
     }
 }
 
+/// A visible (or hidden) run with its part and the index of its chain.
+type PartRun = (u32, usize, Run);
+
 /// One run as a stroke: B-spline centre line of order m and the same
-/// B-spline applied to the relative weights as the width profile.
-fn make_stroke(kind: LineKind, run: &Run, w_ref: f32, opts: &MeshOptions) -> Option<Stroke> {
-    let curve = if run.closed {
-        uniform_bspline_closed(&run.points, opts.order.get(kind))
-    } else {
-        uniform_bspline(&run.points, opts.order.get(kind))
+/// B-spline applied to the relative weights as the width profile, fitted
+/// to the whole chain and cut to the run ([`fit`]) or to the run alone.
+fn make_stroke(
+    kind: LineKind,
+    chain: &Chain,
+    run: &Run,
+    scene: &Scene,
+    w_ref: f32,
+    opts: &MeshOptions,
+) -> Option<Stroke> {
+    let m = opts.order.get(kind);
+    let rel = |w: &[f32], f: &[f32]| -> Vec<f64> {
+        w.iter()
+            .zip(f)
+            .map(|(&x, &f)| match opts.weight {
+                weight::WeightMode::Screen => weight::relative(x, w_ref, opts.min_weight),
+                weight::WeightMode::Ribbon => weight::ribbon(x, f, w_ref, opts.min_weight),
+            })
+            .collect()
+    };
+    let whole = match opts.fit {
+        FitMode::Chain => visibility::chain_points(chain, scene),
+        FitMode::Run => None,
+    };
+    let (curve, profile): (kurbo::BezPath, Vec<f64>) = match whole {
+        Some((pts, w, f)) => {
+            let closed = chain.closed;
+            let spans = span_count(pts.len(), m, closed);
+            if spans == 0 {
+                return None;
+            }
+            let path = if closed {
+                uniform_bspline_closed(&pts, m)
+            } else {
+                uniform_bspline(&pts, m)
+            };
+            let values = uniform_bspline_values(&rel(&w, &f), m, closed, 2);
+            if run.closed {
+                (path, values)
+            } else {
+                let (piece, ranges) =
+                    fit::WholeCurve::new(&path, m, spans, closed).cut(run.span.0, run.span.1)?;
+                let at = |s: f64| fit::profile_at(&values, spans, closed, s);
+                let mut p: Vec<f64> = ranges
+                    .iter()
+                    .flat_map(|&(a, b)| [at(a), at(0.5 * (a + b))])
+                    .collect();
+                p.push(at(ranges[ranges.len() - 1].1));
+                (piece, p)
+            }
+        }
+        None => {
+            let path = if run.closed {
+                uniform_bspline_closed(&run.points, m)
+            } else {
+                uniform_bspline(&run.points, m)
+            };
+            let values = uniform_bspline_values(&rel(&run.weights, &run.facing), m, run.closed, 2);
+            (path, values)
+        }
     };
     if curve.is_empty() {
         return None;
     }
-    let rel: Vec<f64> = run
-        .weights
-        .iter()
-        .zip(&run.facing)
-        .map(|(&x, &f)| match opts.weight {
-            weight::WeightMode::Screen => weight::relative(x, w_ref, opts.min_weight),
-            weight::WeightMode::Ribbon => weight::ribbon(x, f, w_ref, opts.min_weight),
-        })
-        .collect();
-    let profile = uniform_bspline_values(&rel, opts.order.get(kind), run.closed, 2)
-        .into_iter()
-        .map(|x| x as f32)
-        .collect();
+    let profile = profile.into_iter().map(|x| x as f32).collect();
     let mean = run.weights.iter().sum::<f32>() / run.weights.len() as f32;
     Some(Stroke {
         kind,

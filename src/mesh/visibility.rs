@@ -29,6 +29,9 @@ pub struct Run {
     /// depth of the centre: |N − (N·d)d| · z_c / z, d the unit line of
     /// sight, z the point's depth (1 for orthographic depth).
     pub facing: Vec<f32>,
+    /// The chain parameters (vertex index plus fraction) of its ends; on a
+    /// closed chain they may pass 0 or n, where the run wraps.
+    pub span: (f64, f64),
     /// The whole closed chain, visible or hidden as one loop.
     pub closed: bool,
     /// Not occluded.
@@ -173,6 +176,7 @@ pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
                     points,
                     weights,
                     facing,
+                    span: (0.0, n as f64),
                     closed: true,
                     visible: st == State::Visible,
                 })
@@ -200,11 +204,24 @@ pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
                 points,
                 weights,
                 facing,
+                span: (a, b),
                 closed: false,
                 visible: st == State::Visible,
             })
         })
         .collect()
+}
+
+/// Screen points, weights and ribbon facing at every vertex of `chain`
+/// (what its whole B-spline is fitted to), or `None` when a vertex is
+/// behind the eye.
+pub fn chain_points(chain: &Chain, scene: &Scene) -> Option<Triple> {
+    let n = chain.vertices.len();
+    if n < 2 {
+        return None;
+    }
+    let end = if chain.closed { n } else { n - 1 };
+    run_points(chain, scene, 0.0, end as f64)
 }
 
 /// Screen points, weights and ribbon facing of the chain between
@@ -263,7 +280,7 @@ fn run_points(chain: &Chain, scene: &Scene, a: f64, b: f64) -> Option<Triple> {
 }
 
 /// Points, weights and facing of a run.
-type Triple = (Vec<Point>, Vec<f32>, Vec<f32>);
+pub type Triple = (Vec<Point>, Vec<f32>, Vec<f32>);
 
 #[cfg(test)]
 mod tests {
