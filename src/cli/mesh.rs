@@ -1,14 +1,20 @@
 //! `fewlines mesh IN.obj -o OUT.svg`: a suggestive line drawing of a
 //! triangle mesh (mesh paper, "A Few Good Lines").
 
-use fewlines::mesh::{draw_mesh, Estimator, GraphKind, MeshOptions, ModelScale, Units, MESH_KINDS};
+use fewlines::mesh::weight::WeightMode;
+use fewlines::mesh::FitMode;
+use fewlines::mesh::{
+    draw_mesh, per_kind::kind_named, Estimator, GraphKind, MeshOptions, ModelScale, PerKindArg,
+    Threshold, Units, MESH_KINDS,
+};
 use fewlines::render::PhysicalSize;
+use fewlines::style::spec::StyleSpec;
 use fewlines::LineKind;
 use std::path::PathBuf;
 
 /// Arguments of `fewlines mesh`. Symbols are the paper's; R is the distance
 /// from the bounding-box centre to the farthest vertex. Each option is an
-/// `Option` laid over `MeshOptions::default()` ([`MeshArgs::options`]),
+/// `Option` laid over `MeshOptions::default()` ([`MeshArgs::options_with_style`]),
 /// where the defaults are written.
 #[derive(clap::Args, Debug, Clone)]
 pub struct MeshArgs {
@@ -36,41 +42,74 @@ pub struct MeshArgs {
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
     /// Feature types to draw (§3.1), comma-separated: silhouette, boundary,
-    /// crease, cap, pit, or all.
+    /// crease, cap, pit, suggestive (DeCarlo et al.'s suggestive contours),
+    /// or all.
     #[arg(long, value_name = "LIST", value_parser = parse_features)]
     pub features: Option<FeatureList>,
     /// Crease angle range (min, max) in degrees between the normals of two
     /// front faces (§3.1: 0 ≤ min ≤ θ ≤ max ≤ 180).
     #[arg(long, value_name = "MIN,MAX", value_parser = parse_pair)]
     pub crease: Option<(f64, f64)>,
-    /// Curvature estimator w_i (§3.1): turk = Turk's maximum curvature (m1),
-    /// nomura = cotangent mean curvature after Nomura & Hamada (m2).
+    /// Curvature estimator w_i (§3.1): tensor = principal curvatures from
+    /// curvature tensors (Rusinkiewicz 2004; caps and pits on elliptic
+    /// regions only), turk = Turk's maximum curvature (m1), nomura =
+    /// cotangent mean curvature after Nomura & Hamada (m2).
     #[arg(long, value_enum)]
     pub curvature: Option<CurvatureArg>,
-    /// Cap threshold τ_cap: a vertex is convex when w > τ_cap (w in units of 1/R;
-    /// a sphere has w = 1).
-    #[arg(long)]
-    pub cap_threshold: Option<f32>,
-    /// Pit threshold τ_pit: a vertex is concave when w < −τ_pit.
-    #[arg(long)]
-    pub pit_threshold: Option<f32>,
+    /// Curvature smoothing σ before thresholding, in units of R (0: none).
+    #[arg(long, value_name = "σ")]
+    pub smooth: Option<f64>,
+    /// Cap threshold τ_cap: a vertex is convex when w > τ_cap (w in units of
+    /// 1/R; a sphere has w = 1), or a percentile of the mesh's w such as 97%
+    /// (never under 1).
+    #[arg(long, value_name = "τ|P%", value_parser = parse_threshold, allow_hyphen_values = true)]
+    pub cap_threshold: Option<Threshold>,
+    /// Pit threshold τ_pit: a vertex is concave when w < −τ_pit, or a
+    /// percentile of −w such as 97% (never under 1).
+    #[arg(long, value_name = "τ|P%", value_parser = parse_threshold, allow_hyphen_values = true)]
+    pub pit_threshold: Option<Threshold>,
+    /// Suggestive-contour threshold t_d on R²·D_w(sin²θ κ_r), or a
+    /// percentile of it over the faces a zero of κ_r crosses.
+    #[arg(long, value_name = "t|P%", value_parser = parse_threshold)]
+    pub suggestive_threshold: Option<Threshold>,
+    /// Drop cap, pit and suggestive chains whose extent (bounding-box
+    /// diagonal) is under this, in units of R.
+    #[arg(long, value_name = "L")]
+    pub prune_length: Option<f64>,
+    /// Drop cap, pit and suggestive chains whose mean ratio to their
+    /// threshold is under this (1: keep all).
+    #[arg(long, value_name = "S")]
+    pub prune_strength: Option<f32>,
     /// Chaining graphs G (§3.2): undirected (fewer, longer chains) or directed
-    /// (random edge directions: more, shorter chains, a looser drawing).
-    #[arg(long, value_enum)]
-    pub graph: Option<GraphArg>,
+    /// (random edge directions: more, shorter chains, a looser drawing); for
+    /// every kind, or per kind as KIND=G,… (e.g. crease=directed).
+    #[arg(long, value_name = "G|KIND=G,…", value_parser = parse_graph)]
+    pub graph: Option<PerKindArg<GraphKind>>,
     /// Seed of the random generator behind every chaining choice (§3.2).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// B-spline order m (§3.4), degree m − 1: higher orders pull the strokes
-    /// in at their ends (gaps, enclosures) and drop chains shorter than m.
-    #[arg(long, value_parser = clap::value_parser!(u8).range(2..=6))]
-    pub order: Option<u8>,
+    /// B-spline order m (§3.4), 2..6, degree m − 1: higher orders pull the
+    /// strokes in at their ends (gaps, enclosures) and drop chains shorter
+    /// than m; for every kind, or per kind as KIND=M,… (e.g.
+    /// silhouette=4,crease=2).
+    #[arg(long, value_name = "M|KIND=M,…", value_parser = parse_order)]
+    pub order: Option<PerKindArg<usize>>,
     /// Depth-test offset δ along the vertex normal (§3.5), in units of R.
     #[arg(long)]
     pub offset: Option<f64>,
     /// Keep occluded lines, in the SVG `hidden` layer.
     #[arg(long)]
     pub hidden: bool,
+    /// What each stroke's B-spline is fitted to: chain = the whole chain, cut
+    /// where visibility changes (occlusions cut cleanly, Fig. 9 gaps only
+    /// at chain ends); run = each visible run on its own.
+    #[arg(long, value_enum, value_name = "MODE")]
+    pub fit: Option<FitArg>,
+    /// Line weight (§3.3): screen = width from |w| whatever the line's angle
+    /// to the view; ribbon = the paper's ribbon v + |w|N as the camera sees
+    /// it (lines facing the viewer thin to ε).
+    #[arg(long, value_enum, value_name = "MODE")]
+    pub weight: Option<WeightArg>,
     /// Minimum relative line weight ε (§3.3), 0..1.
     #[arg(long)]
     pub min_weight: Option<f64>,
@@ -115,15 +154,26 @@ pub enum CurvatureArg {
     Turk,
     /// Mean curvature (Nomura & Hamada).
     Nomura,
+    /// Principal curvatures from curvature tensors (Rusinkiewicz).
+    Tensor,
 }
 
-/// `--graph` values.
+/// `--fit` values.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GraphArg {
-    /// Undirected graphs.
-    Undirected,
-    /// Directed graphs with random edge directions.
-    Directed,
+pub enum FitArg {
+    /// The whole chain, cut to each run.
+    Chain,
+    /// Each run on its own.
+    Run,
+}
+
+/// `--weight` values.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WeightArg {
+    /// Screen-space width.
+    Screen,
+    /// The paper's ribbon seen through the camera.
+    Ribbon,
 }
 
 /// A parsed `--features` list.
@@ -158,6 +208,31 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((num(a)?, num(b)?))
 }
 
+fn parse_order(s: &str) -> Result<PerKindArg<usize>, String> {
+    PerKindArg::parse(s, |v| {
+        v.parse::<usize>()
+            .ok()
+            .filter(|m| (2..=6).contains(m))
+            .ok_or_else(|| format!("`{v}`: an order is 2..=6"))
+    })
+}
+
+fn parse_graph_kind(v: &str) -> Result<GraphKind, String> {
+    match v {
+        "undirected" => Ok(GraphKind::Undirected),
+        "directed" => Ok(GraphKind::Directed),
+        _ => Err(format!("`{v}`: use directed or undirected")),
+    }
+}
+
+fn parse_graph(s: &str) -> Result<PerKindArg<GraphKind>, String> {
+    PerKindArg::parse(s, parse_graph_kind)
+}
+
+fn parse_threshold(s: &str) -> Result<Threshold, String> {
+    Threshold::parse(s)
+}
+
 fn parse_units(s: &str) -> Result<Units, String> {
     Units::parse(s).map_err(|e| e.to_string())
 }
@@ -176,7 +251,9 @@ fn parse_features(s: &str) -> Result<FeatureList, String> {
         let k = MESH_KINDS
             .into_iter()
             .find(|k| k.name() == w)
-            .ok_or_else(|| format!("`{w}`: use silhouette, boundary, crease, cap, pit or all"))?;
+            .ok_or_else(|| {
+                format!("`{w}`: use silhouette, boundary, crease, cap, pit, suggestive or all")
+            })?;
         kinds.push(k);
     }
     kinds.sort();
@@ -185,10 +262,28 @@ fn parse_features(s: &str) -> Result<FeatureList, String> {
 }
 
 impl MeshArgs {
-    /// The library options these arguments stand for: the defaults with
-    /// every option given put in its place (checked by the library).
-    pub fn options(&self) -> MeshOptions {
+    /// The library options these arguments stand for: the defaults, then
+    /// the style's per-kind `order` and `graph` (`[kinds.KIND]`), then every
+    /// option given (checked by the library). The command line's `KIND=`
+    /// entries win over the style's; a bare value sets the kinds neither
+    /// names.
+    pub fn options_with_style(&self, style: &StyleSpec) -> MeshOptions {
         let mut o = MeshOptions::default();
+        for (name, k) in &style.kinds {
+            let Some(kind) = kind_named(name) else {
+                continue;
+            };
+            if let Some(m) = k.order {
+                o.order.kinds.insert(kind, usize::from(m));
+            }
+            if let Some(g) = k.graph.as_deref().and_then(|g| parse_graph_kind(g).ok()) {
+                o.graph.kinds.insert(kind, g);
+            }
+        }
+        self.options_over(o)
+    }
+
+    fn options_over(&self, mut o: MeshOptions) -> MeshOptions {
         if let Some((az, el)) = self.view {
             (o.view.azimuth, o.view.elevation) = (az, el);
         }
@@ -206,21 +301,35 @@ impl MeshArgs {
             o.curvature = match c {
                 CurvatureArg::Turk => Estimator::Turk,
                 CurvatureArg::Nomura => Estimator::Nomura,
+                CurvatureArg::Tensor => Estimator::Tensor,
             };
         }
-        if let Some(g) = self.graph {
-            o.graph = match g {
-                GraphArg::Undirected => GraphKind::Undirected,
-                GraphArg::Directed => GraphKind::Directed,
+        if let Some(f) = self.fit {
+            o.fit = match f {
+                FitArg::Chain => FitMode::Chain,
+                FitArg::Run => FitMode::Run,
             };
         }
-        if let Some(m) = self.order {
-            o.order = usize::from(m);
+        if let Some(w) = self.weight {
+            o.weight = match w {
+                WeightArg::Screen => WeightMode::Screen,
+                WeightArg::Ribbon => WeightMode::Ribbon,
+            };
+        }
+        if let Some(g) = &self.graph {
+            g.apply(&mut o.graph);
+        }
+        if let Some(m) = &self.order {
+            m.apply(&mut o.order);
         }
         overlay_given!(self, o;
             crease,
+            smooth,
             cap_threshold,
             pit_threshold,
+            suggestive_threshold,
+            prune_length,
+            prune_strength,
             seed,
             offset,
             min_weight,
@@ -242,7 +351,7 @@ impl MeshArgs {
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     let settings = args.out.settings();
     let mut out = super::output::OutputArgs::resolve(&settings)?;
-    let mut result = draw_mesh(&args.input, &args.options())?;
+    let mut result = draw_mesh(&args.input, &args.options_with_style(&out.style.spec))?;
     if let Some(s) = result.mm_per_px {
         out.size = match out.size {
             PhysicalSize::Page(w, h) => PhysicalSize::PageAtScale(w, h, s),
@@ -268,17 +377,18 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
             result.load.degenerate
         );
         eprintln!(
-            "{:<11} {:>7} {:>6} {:>8} {:>8}",
-            "type", "edges", "n_c", "l_c", "strokes"
+            "{:<11} {:>7} {:>6} {:>8} {:>8} {:>7}",
+            "type", "edges", "n_c", "l_c", "strokes", "pruned"
         );
         for s in &result.stats {
             eprintln!(
-                "{:<11} {:>7} {:>6} {:>8.1} {:>8}",
+                "{:<11} {:>7} {:>6} {:>8.1} {:>8} {:>7}",
                 s.kind.name(),
                 s.edges,
                 s.chains,
                 s.mean_length,
-                s.strokes
+                s.strokes,
+                s.pruned
             );
         }
     }
@@ -307,7 +417,18 @@ mod tests {
             parse_features("pit,silhouette").unwrap().0,
             vec![LineKind::Silhouette, LineKind::Pit]
         );
-        assert_eq!(parse_features("all").unwrap().0.len(), 5);
+        assert_eq!(parse_features("all").unwrap().0.len(), 6);
+        assert_eq!(
+            parse_features("suggestive").unwrap().0,
+            vec![LineKind::Suggestive]
+        );
+        assert_eq!(parse_threshold("97%").unwrap(), Threshold::Percentile(97.0));
+        let o = parse_order("silhouette=4,crease=2").unwrap();
+        assert_eq!(o.kinds[&LineKind::Silhouette], 4);
+        assert!(parse_order("7").is_err() && parse_order("cap=1").is_err());
+        let g = parse_graph("crease=directed").unwrap();
+        assert_eq!(g.kinds[&LineKind::Crease], GraphKind::Directed);
+        assert!(parse_graph("crease=sideways").is_err());
         assert!(parse_features("ridge").is_err());
     }
 }
