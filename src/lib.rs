@@ -22,7 +22,10 @@
 
 pub mod curve;
 pub mod drawing;
+#[cfg(feature = "edit")]
+pub mod edit;
 pub mod error;
+pub mod export;
 #[doc(hidden)]
 pub mod fuzzing;
 #[cfg(feature = "gpu")]

@@ -208,14 +208,11 @@ fn draw_one(
             write_debug_images(&stages, dir)?;
         }
     }
-    if let Some(g) = guide {
-        drawing.provenance.parameters["guide"] = fewlines::drawing::recorded_name(g).into();
-    }
-    out.source.apply(&mut drawing, input, output, true)?;
-    drawing.provenance.output = Some(out.settings.clone());
     // An SVG carries the guides in its guidance layer, so that `fewlines
     // guide` on it re-runs with them.
-    drawing.guides = curves;
+    let guide_name = guide.map(fewlines::drawing::recorded_name);
+    fewlines::export::finish_image(&mut drawing, guide_name.as_deref(), curves, out.settings);
+    out.source.apply(&mut drawing, input, output, true)?;
     let report = write_drawing_with(&drawing, output, out.options)?;
     out.args
         .report(output, &report, out.options.placement(&drawing)?.mm_per_px);

@@ -2,7 +2,6 @@
 //! triangle mesh (mesh paper, "A Few Good Lines").
 
 use fewlines::mesh::{draw_mesh, Estimator, GraphKind, MeshOptions, ModelScale, Units, MESH_KINDS};
-use fewlines::render::PhysicalSize;
 use fewlines::LineKind;
 use std::path::PathBuf;
 
@@ -241,20 +240,14 @@ impl MeshArgs {
 /// stderr, and writes the drawing atomically.
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     let settings = args.out.settings();
-    let mut out = super::output::OutputArgs::resolve(&settings)?;
+    super::output::OutputArgs::resolve(&settings)?;
     let mut result = draw_mesh(&args.input, &args.options())?;
-    if let Some(s) = result.mm_per_px {
-        out.size = match out.size {
-            PhysicalSize::Page(w, h) => PhysicalSize::PageAtScale(w, h, s),
-            _ => PhysicalSize::Scale(s),
-        };
-    }
+    let out = fewlines::export::finish_mesh(&mut result, &settings)?;
     if let Ok(format) = fewlines::render::Format::from_path(&args.output) {
         for w in args.out.inapplicable(format) {
             eprintln!("fewlines: warning: {}: {w}", args.output.display());
         }
     }
-    result.drawing.provenance.output = Some(settings);
     args.source
         .apply(&mut result.drawing, &args.input, &args.output, false)?;
     for w in &result.warnings {

@@ -12,6 +12,7 @@ macro_rules! overlay_given {
     };
 }
 
+pub mod edit;
 pub mod guide;
 pub mod help;
 pub mod image;
@@ -46,6 +47,10 @@ pub enum Command {
     /// Re-run an edited drawing with the curves drawn in its guidance layer (image paper §6).
     #[command(after_help = GUIDE_EXAMPLES)]
     Guide(guide::GuideArgs),
+    /// Edit a photograph, a mesh or a drawing live in the browser: sliders,
+    /// guides drawn with the mouse, orbiting, export.
+    #[command(after_help = EDIT_EXAMPLES)]
+    Edit(edit::EditArgs),
 }
 
 const IMAGE_EXAMPLES: &str = "Examples:
@@ -66,6 +71,11 @@ const GUIDE_EXAMPLES: &str = "Examples:
   fewlines guide edited.svg -o redrawn.svg                     re-run with the guides drawn in Inkscape
   fewlines guide edited.svg --in-place --watch                 redraw on every save (keeps edited.svg.bak)
   fewlines guide traced.svg -o out.svg --source photo.jpg      an SVG fewlines did not write";
+
+const EDIT_EXAMPLES: &str = "Examples:
+  fewlines edit photo.jpg                                      opens the editor in the browser
+  fewlines edit bunny.obj --port 8080 --no-open                prints the URL only
+  fewlines edit drawing.svg                                    its options and guides restored";
 
 /// Parses the arguments, runs the command and returns the exit code:
 /// 0 on success, 1 on a failure while working, 2 on bad usage or input.
@@ -95,6 +105,7 @@ pub fn main() -> ExitCode {
         Command::Mesh(args) => mesh::run(args),
         Command::Styles => output::list_styles(),
         Command::Guide(args) => guide::run(args),
+        Command::Edit(args) => edit::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -152,7 +163,7 @@ mod tests {
     #[test]
     fn every_help_example_parses() {
         let mut count = 0;
-        for examples in [IMAGE_EXAMPLES, MESH_EXAMPLES, GUIDE_EXAMPLES] {
+        for examples in [IMAGE_EXAMPLES, MESH_EXAMPLES, GUIDE_EXAMPLES, EDIT_EXAMPLES] {
             for line in examples.lines().filter(|l| l.starts_with("  fewlines")) {
                 // The command, then two or more spaces before its comment.
                 let command = line.trim().split("   ").next().unwrap_or("");
@@ -162,6 +173,6 @@ mod tests {
                 count += 1;
             }
         }
-        assert!(count >= 10, "{count} examples");
+        assert!(count >= 13, "{count} examples");
     }
 }

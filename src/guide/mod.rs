@@ -115,19 +115,16 @@ impl<'a> Edited<'a> {
             .unwrap_or_default()
     }
 
-    /// Re-runs the drawing with the guidance drawn in it, with `options`,
-    /// and writes the new layers with `output` into the document.
-    pub fn rerun(&self, options: &ImageOptions, output: &OutputSettings) -> Result<Rerun> {
-        options.validate()?;
-        let writing = OutputOptions::resolve(output)?;
+    /// The source image the drawing is re-run on, within `limits`: the one
+    /// given, else the embedded one, else the one linked by a relative path.
+    pub fn load_source(&self, limits: &load::ImageLimits) -> Result<load::LoadedImage> {
         let path = self.path;
-        let limits = options.limits();
-        let loaded = match self.source {
-            Some(src) => load::load_image(src, &limits)?,
+        Ok(match self.source {
+            Some(src) => load::load_image(src, limits)?,
             None => match read::embedded_source(path, &self.doc)? {
                 Some(bytes) => {
                     let label = format!("{} (embedded source)", path.display());
-                    load::decode_image(Path::new(&label), bytes, &limits)?
+                    load::decode_image(Path::new(&label), bytes, limits)?
                 }
                 None => {
                     let linked = read::linked_source(path, &self.doc).ok_or_else(|| {
@@ -146,19 +143,38 @@ impl<'a> Edited<'a> {
                             ),
                         ));
                     }
-                    load::load_image(&linked, &limits)
+                    load::load_image(&linked, limits)
                         .map_err(|e| Error::bad_input(path, format!("the linked source: {e}")))?
                 }
             },
-        };
-        let (w, h) = (loaded.image.width(), loaded.image.height());
-        read::check_grid(path, &self.doc, w, h)?;
-        let guidance = curves::read_guidance(path, &self.doc, w, h)?;
-        let name = match (self.source, &self.provenance) {
+        })
+    }
+
+    /// The guidance curves drawn in the document, for a source of
+    /// `width`×`height` pixels (the viewBox must be its grid).
+    pub fn guidance(&self, width: u32, height: u32) -> Result<Guidance> {
+        read::check_grid(self.path, &self.doc, width, height)?;
+        curves::read_guidance(self.path, &self.doc, width, height)
+    }
+
+    /// The name the new drawing's provenance records for its source.
+    pub fn source_name(&self) -> String {
+        match (self.source, &self.provenance) {
             (Some(src), _) => crate::drawing::recorded_name(src),
             (None, Some(p)) => p.source.clone(),
             (None, None) => String::new(),
-        };
+        }
+    }
+
+    /// Re-runs the drawing with the guidance drawn in it, with `options`,
+    /// and writes the new layers with `output` into the document.
+    pub fn rerun(&self, options: &ImageOptions, output: &OutputSettings) -> Result<Rerun> {
+        options.validate()?;
+        let writing = OutputOptions::resolve(output)?;
+        let loaded = self.load_source(&options.limits())?;
+        let (w, h) = (loaded.image.width(), loaded.image.height());
+        let guidance = self.guidance(w, h)?;
+        let name = self.source_name();
         let mut pipeline = ImagePipeline::from_loaded(loaded, &name, options.clone());
         pipeline.set_guidance(Some(guidance.curves));
         let mut drawing = pipeline.drawing()?;

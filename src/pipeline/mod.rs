@@ -54,6 +54,8 @@ pub struct StageRuns {
     pub ridges: u32,
     /// Linking: clusters and pixel paths.
     pub linking: u32,
+    /// The salience cut by T_h of contour linking's paths.
+    pub cut: u32,
     /// Stroke selection: width, opacity, omission.
     pub strokes: u32,
 }
@@ -101,6 +103,9 @@ pub struct ImagePipeline {
     fields: Option<FieldsOut>,
     ridges: Option<(f32, Ridges)>,
     linked: Option<(LinkKey, Linked)>,
+    /// The paths linking kept at T_h (`None` inside: all of them, under
+    /// paper linking), with the T_h cut at.
+    cut: Option<(f32, Option<Linked>)>,
     strokes: Option<(StrokeParams, Vec<Stroke>)>,
     runs: StageRuns,
 }
@@ -123,6 +128,7 @@ impl ImagePipeline {
             fields: None,
             ridges: None,
             linked: None,
+            cut: None,
             strokes: None,
             runs: StageRuns::default(),
         }
@@ -187,6 +193,7 @@ impl ImagePipeline {
         self.run_fields()?;
         self.run_ridges();
         self.run_linking();
+        self.run_cut();
         self.run_strokes();
         Ok(())
     }
@@ -235,7 +242,8 @@ impl ImagePipeline {
     pub fn stages(&self) -> Option<Stages<'_>> {
         let f = self.fields.as_ref()?;
         let (_, ridges) = self.ridges.as_ref()?;
-        let (_, linked) = self.linked.as_ref()?;
+        let (_, all) = self.linked.as_ref()?;
+        let linked = self.cut.as_ref()?.1.as_ref().unwrap_or(all);
         Some(Stages {
             luminance: &self.planes.luminance,
             gradient: &f.gradient,
@@ -339,16 +347,34 @@ impl ImagePipeline {
         }
         let linked = stages::link(ridges, &f.fields, &self.options);
         self.linked = Some((key, linked));
-        self.strokes = None;
+        self.cut = None;
         self.runs.linking += 1;
     }
 
+    fn run_cut(&mut self) {
+        let Some((_, linked)) = &self.linked else {
+            return;
+        };
+        let high = self.options.ridge_high;
+        if self
+            .cut
+            .as_ref()
+            .is_some_and(|(k, _)| k.to_bits() == high.to_bits())
+        {
+            return;
+        }
+        self.cut = Some((high, stages::cut(linked, &self.options)));
+        self.strokes = None;
+        self.runs.cut += 1;
+    }
+
     fn run_strokes(&mut self) {
-        let (Some(f), Some((_, ridges)), Some((_, linked))) =
-            (&self.fields, &self.ridges, &self.linked)
+        let (Some(f), Some((_, ridges)), Some((_, all)), Some((_, cut))) =
+            (&self.fields, &self.ridges, &self.linked, &self.cut)
         else {
             return;
         };
+        let linked = cut.as_ref().unwrap_or(all);
         let key = stages::strokes_key(&self.options);
         if self.strokes.as_ref().is_some_and(|(k, _)| *k == key) {
             return;
@@ -395,6 +421,7 @@ mod tests {
             fields: 1,
             ridges: 1,
             linking: 1,
+            cut: 1,
             strokes: 1,
         };
         assert_eq!(p.runs(), one);
@@ -426,7 +453,11 @@ mod tests {
         });
         p.run().unwrap();
         let r = p.runs();
-        assert_eq!((r.fields, r.ridges, r.linking, r.strokes), (1, 1, 2, 2));
+        // Under contour linking T_h only cuts the traced paths.
+        assert_eq!(
+            (r.fields, r.ridges, r.linking, r.cut, r.strokes),
+            (1, 1, 1, 2, 2)
+        );
         p.set_options(ImageOptions {
             ridge_high: 0.2,
             ridge_low: 0.01,
@@ -434,14 +465,34 @@ mod tests {
         });
         p.run().unwrap();
         let r = p.runs();
-        assert_eq!((r.fields, r.ridges, r.linking, r.strokes), (1, 2, 3, 3));
+        assert_eq!(
+            (r.fields, r.ridges, r.linking, r.cut, r.strokes),
+            (1, 2, 2, 3, 3)
+        );
         p.set_guidance(Some(vec![vec![
             Point::new(5.0, 5.0),
             Point::new(70.0, 50.0),
         ]]));
         p.run().unwrap();
         let r = p.runs();
-        assert_eq!((r.fields, r.ridges, r.linking, r.strokes), (2, 3, 4, 4));
+        assert_eq!(
+            (r.fields, r.ridges, r.linking, r.cut, r.strokes),
+            (2, 3, 3, 4, 4)
+        );
+        // Under paper linking T_h is part of the linking.
+        p.set_options(ImageOptions {
+            linking: crate::raster::link::Linking::Paper,
+            ..ImageOptions::default()
+        });
+        p.run().unwrap();
+        p.set_options(ImageOptions {
+            linking: crate::raster::link::Linking::Paper,
+            ridge_high: 0.3,
+            ..ImageOptions::default()
+        });
+        p.run().unwrap();
+        let r = p.runs();
+        assert_eq!((r.linking, r.cut, r.strokes), (5, 6, 6));
         assert!(p.stages().is_some());
     }
 }

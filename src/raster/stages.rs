@@ -9,7 +9,7 @@ use super::fields::{self, FieldParams, Fields};
 use super::gradient::Gradient;
 use super::guidance::{self, GuidanceField};
 pub use super::link::Linked;
-use super::link::{self, LinkParams};
+use super::link::{self, LinkParams, Linking};
 use super::options::ImageOptions;
 use super::ridge::{self, Ridges};
 use super::strokes::{self, StrokeParams};
@@ -60,15 +60,44 @@ pub fn ridges(fields: &Fields, opts: &ImageOptions) -> Ridges {
 /// What the linking stage depends on besides the ridges and the fields.
 pub type LinkKey = LinkParams;
 
-/// The options the linking stage reads.
+/// The options the linking stage reads. Under contour linking T_h only
+/// cuts the traced chains by salience ([`cut`]), so it is left out: moving
+/// T_h re-runs the cut, not the tracing.
 pub fn link_key(opts: &ImageOptions) -> LinkKey {
-    opts.link_params()
+    let mut key = opts.link_params();
+    if key.linking == Linking::Contour {
+        key.high = f32::NEG_INFINITY;
+    }
+    key
 }
 
-/// The linking stage ([`super::link`]): contour chains kept by salience, or
-/// the paper's clusters (§4.2.1) with one path each (§4.2.2).
+/// The linking stage ([`super::link`]): every contour chain with its
+/// salience (cut by T_h in [`cut`]), or the paper's clusters (§4.2.1) with
+/// one path each (§4.2.2).
 pub fn link(ridges: &Ridges, fields: &Fields, opts: &ImageOptions) -> Linked {
     link::link(ridges, &fields.likelihood, &link_key(opts))
+}
+
+/// The salience cut of contour linking: the paths of `linked` with
+/// S ≥ T_h, in order (what [`link::link`] keeps at that T_h). `None` under
+/// paper linking, whose T_h is part of the linking itself.
+pub fn cut(linked: &Linked, opts: &ImageOptions) -> Option<Linked> {
+    if opts.linking != Linking::Contour {
+        return None;
+    }
+    let high = opts.ridge_high;
+    let (paths, salience) = linked
+        .paths
+        .iter()
+        .zip(&linked.salience)
+        .filter(|(_, s)| **s >= high)
+        .map(|(p, s)| (p.clone(), *s))
+        .unzip();
+    Some(Linked {
+        clusters: Vec::new(),
+        paths,
+        salience,
+    })
 }
 
 /// What stroke selection depends on besides the paths, ridges and fields.
