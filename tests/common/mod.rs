@@ -3,6 +3,8 @@
 //! `mod common;` (cargo does not build `tests/common/` as a test of its own).
 #![allow(dead_code)] // each test file uses a part
 
+pub mod editor;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
