@@ -149,14 +149,19 @@ pub fn request(
     read_answer(&mut s)
 }
 
-/// Reads an HTTP/1.1 answer to the end of the connection.
+/// Reads one HTTP/1.1 answer: the header block, then a body of its
+/// `Content-Length`, or chunked, or to the end of the connection.
 pub fn read_answer(s: &mut TcpStream) -> Answer {
     let mut raw = Vec::new();
-    s.read_to_end(&mut raw).expect("read the answer");
-    let split = raw
-        .windows(4)
-        .position(|w| w == b"\r\n\r\n")
-        .expect("a header block");
+    let mut buf = [0u8; 65536];
+    let split = loop {
+        if let Some(at) = raw.windows(4).position(|w| w == b"\r\n\r\n") {
+            break at;
+        }
+        let n = s.read(&mut buf).expect("read the answer");
+        assert!(n > 0, "the connection closed before the headers");
+        raw.extend_from_slice(&buf[..n]);
+    };
     let head = String::from_utf8_lossy(&raw[..split]).into_owned();
     let mut lines = head.lines();
     let status = lines
@@ -168,18 +173,36 @@ pub fn read_answer(s: &mut TcpStream) -> Answer {
         .filter_map(|l| l.split_once(':'))
         .map(|(n, v)| (n.trim().to_ascii_lowercase(), v.trim().to_string()))
         .collect();
-    let chunked = headers
-        .iter()
-        .any(|(n, v)| n == "transfer-encoding" && v.contains("chunked"));
-    let rest = &raw[split + 4..];
+    let find = |name: &str| {
+        headers
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.clone())
+    };
+    let mut rest = raw[split + 4..].to_vec();
+    let body = if let Some(len) = find("content-length").and_then(|v| v.parse::<usize>().ok()) {
+        while rest.len() < len {
+            let n = s.read(&mut buf).expect("read the body");
+            assert!(n > 0, "the connection closed inside the body");
+            rest.extend_from_slice(&buf[..n]);
+        }
+        rest.truncate(len);
+        rest
+    } else if find("transfer-encoding").is_some_and(|v| v.contains("chunked")) {
+        while !rest.ends_with(b"0\r\n\r\n") {
+            let n = s.read(&mut buf).expect("read the chunks");
+            assert!(n > 0, "the connection closed inside the chunks");
+            rest.extend_from_slice(&buf[..n]);
+        }
+        unchunk(&rest)
+    } else {
+        s.read_to_end(&mut rest).expect("read the body");
+        rest
+    };
     Answer {
         status,
         headers,
-        body: if chunked {
-            unchunk(rest)
-        } else {
-            rest.to_vec()
-        },
+        body,
     }
 }
 
