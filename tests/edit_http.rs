@@ -194,7 +194,7 @@ fn image_exports_are_the_command_lines_bytes() {
     let change = r#"{"options":{"ridge-high":0.2,"detail":[0.3,0.7]},"output":{"style":"sumi"}}"#;
     let a = e.post("/api/change", change);
     assert_eq!(a.status, 200, "{}", a.text());
-    let command = a.json()["command"].as_str().unwrap().to_string();
+    let command = a.preview().0["command"].as_str().unwrap().to_string();
     assert_eq!(
         command,
         "fewlines image disk.png -o disk.svg --detail 0.3,0.7 --ridge-high 0.2 --style sumi"
@@ -227,7 +227,8 @@ fn guided_exports_are_what_image_guide_writes_from_them() {
     let change = r#"{"options":{},"output":{},"guides":[[[10.3,20.1],[30.77,25.5],[50,60],[50.2,60.1]],[[5,5]]]}"#;
     let a = e.post("/api/change", change);
     assert_eq!(a.status, 200, "{}", a.text());
-    let v = a.json();
+    let (v, svg) = a.preview();
+    assert!(svg.starts_with("<?xml"), "{svg}");
     assert_eq!(
         v["guides"].as_array().unwrap().len(),
         1,
@@ -266,7 +267,7 @@ fn a_drawing_reopens_with_its_stored_options_and_guides() {
         "/api/change",
         &serde_json::json!({"options": state["options"], "output": state["output"]}).to_string(),
     );
-    let v = a.json();
+    let v = a.preview().0;
     assert!(v["command"]
         .as_str()
         .unwrap()
@@ -292,7 +293,7 @@ fn mesh_exports_are_the_command_lines_bytes() {
     let change = serde_json::json!({"options": options, "output": {"style": "technical"}});
     let a = e.post("/api/change", &change.to_string());
     assert_eq!(a.status, 200, "{}", a.text());
-    let command = a.json()["command"].as_str().unwrap().to_string();
+    let command = a.preview().0["command"].as_str().unwrap().to_string();
     assert_eq!(
         command,
         "fewlines mesh cube.obj -o cube.svg --fov 40 --hidden --view -40.5,25 --style technical"

@@ -6,7 +6,11 @@
 use super::command::{options_differing, shell_quote};
 use super::image::extension;
 use crate::export::finish_mesh;
-use crate::mesh::{draw_trimesh, input, LoadReport, MeshOptions, MeshResult, TriMesh};
+use crate::mesh::halfedge::HalfEdgeMesh;
+use crate::mesh::{
+    analyse_with_camera, camera, input, render as draw, Camera, LoadReport, MeshOptions,
+    MeshResult, TriMesh,
+};
 use crate::render::{self, Format, OutputOptions, OutputSettings};
 use crate::{Error, Result, SourceImage};
 use std::path::{Path, PathBuf};
@@ -16,6 +20,9 @@ pub struct MeshSession {
     path: PathBuf,
     mesh: TriMesh,
     report: LoadReport,
+    /// The adjacency and the bounds, which no option but `parts` changes:
+    /// built once, not on every step of an orbit.
+    adjacency: (HalfEdgeMesh, ([f64; 3], f64)),
     /// The input's file name (provenance, command line).
     name: String,
     stem: String,
@@ -33,6 +40,7 @@ impl MeshSession {
         let settings = OutputSettings::default();
         Ok(MeshSession {
             path: path.to_path_buf(),
+            adjacency: adjacency(&mesh),
             mesh,
             report,
             name: crate::drawing::recorded_name(path),
@@ -84,6 +92,7 @@ impl MeshSession {
         if options.parts != self.options.parts {
             let (mesh, report) =
                 input::load_file_with(&self.path, options.parts, &options.load_limits())?;
+            self.adjacency = adjacency(&mesh);
             (self.mesh, self.report) = (mesh, report);
         }
         if options != self.options {
@@ -93,10 +102,21 @@ impl MeshSession {
         Ok(())
     }
 
-    /// The drawing of the current state, drawn once per change.
+    /// The drawing of the current state, drawn once per change: the
+    /// stages of [`crate::mesh::draw_trimesh`] on the kept adjacency (the
+    /// same drawing: the tests compare the export with the CLI's).
     fn result(&mut self) -> Result<&MeshResult> {
         if self.last.is_none() {
-            let r = draw_trimesh(&self.mesh, self.report.clone(), &self.name, &self.options)?;
+            let (he, bounds) = &self.adjacency;
+            let cam = Camera::frame(bounds.0, bounds.1, &self.options.view);
+            let a = analyse_with_camera(&self.mesh, he.clone(), *bounds, cam, &self.options);
+            let r = draw(
+                &self.mesh,
+                a,
+                self.report.clone(),
+                &self.name,
+                &self.options,
+            );
             self.last = Some(r);
         }
         self.last
@@ -160,4 +180,9 @@ impl MeshSession {
         words.extend(options_differing(&self.settings, OutputSettings::default()));
         words.join(" ")
     }
+}
+
+/// The adjacency and bounds of `mesh`, as [`crate::mesh::analyse`] builds them.
+fn adjacency(mesh: &TriMesh) -> (HalfEdgeMesh, ([f64; 3], f64)) {
+    (HalfEdgeMesh::build(mesh), camera::bounds(mesh))
 }

@@ -6,7 +6,7 @@
 //! |---|---|
 //! | `GET /` , `/app.js`, `/style.css` | the page, embedded in the binary |
 //! | `GET /api/state` | the session's kind, controls, options, guides |
-//! | `POST /api/change` | apply options/guides, answer the preview SVG |
+//! | `POST /api/change` | apply options/guides; a JSON line, then the preview SVG |
 //! | `GET /api/source` | the photograph or the mesh's shaded render |
 //! | `GET /api/export?format=svg\|pdf\|png` | the file the CLI would write |
 
@@ -101,10 +101,13 @@ impl Editor {
             },
             (Method::Get, "/api/export") => self.export(&url),
             (Method::Post, "/api/change") => match read_body(&mut request) {
-                Ok(body) => json_answer(self.session.change(&body).map(|mut v| {
-                    v["ms"] = (started.elapsed().as_secs_f64() * 1000.0).into();
-                    v
-                })),
+                Ok(body) => match self.session.change(&body) {
+                    Ok(mut reply) => {
+                        reply.meta["ms"] = (started.elapsed().as_secs_f64() * 1000.0).into();
+                        bytes(200, "text/plain; charset=utf-8", reply.to_bytes())
+                    }
+                    Err(e) => error_answer(&e),
+                },
                 Err(answer) => answer,
             },
             (

@@ -15,6 +15,27 @@ use serde_json::{json, Value};
 use std::path::Path;
 use std::time::Instant;
 
+/// The answer to a change: a line of JSON (stroke count, stage runs,
+/// command line, settled guides, time) and the SVG. Sent as the JSON, a
+/// newline, then the SVG as it is, so a drawing of megabytes is neither
+/// escaped into JSON by the server nor parsed as JSON by the page.
+pub struct Reply {
+    /// Everything but the drawing.
+    pub meta: Value,
+    /// The preview SVG.
+    pub svg: String,
+}
+
+impl Reply {
+    /// The bytes sent: the JSON on one line, a newline, the SVG.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = self.meta.to_string().into_bytes();
+        out.push(b'\n');
+        out.extend_from_slice(self.svg.as_bytes());
+        out
+    }
+}
+
 /// What is being edited.
 pub enum Session {
     /// A photograph, or a drawing made from one.
@@ -101,7 +122,7 @@ impl Session {
 
     /// Applies the change in the JSON `body` and answers with the new
     /// preview ([`Session::preview`]).
-    pub fn change(&mut self, body: &[u8]) -> Result<Value> {
+    pub fn change(&mut self, body: &[u8]) -> Result<Reply> {
         let started = Instant::now();
         let change: Change = serde_json::from_slice(body)
             .map_err(|e| Error::BadParameter(format!("the page sent a bad change: {e}")))?;
@@ -124,7 +145,7 @@ impl Session {
 
     /// The preview SVG, the stroke count, the stage runs, the command line
     /// and the guides as settled, with the time since `started`.
-    pub fn preview(&mut self, started: Instant) -> Result<Value> {
+    pub fn preview(&mut self, started: Instant) -> Result<Reply> {
         let (svg, paths, runs, guides, command) = match self {
             Session::Image(s) => {
                 let (svg, n) = s.preview()?;
@@ -137,14 +158,14 @@ impl Session {
                 (svg, n, Value::Null, Value::Array(Vec::new()), s.command())
             }
         };
-        Ok(json!({
-            "svg": svg,
+        let meta = json!({
             "paths": paths,
             "runs": runs,
             "guides": guides,
             "command": command,
             "ms": started.elapsed().as_secs_f64() * 1000.0,
-        }))
+        });
+        Ok(Reply { meta, svg })
     }
 
     /// The export in `format` and the file name to offer.

@@ -41,6 +41,18 @@ impl Answer {
         serde_json::from_slice(&self.body).unwrap_or_else(|e| panic!("{e}: {}", self.text()))
     }
 
+    /// The answer to a change: its JSON line and the SVG after it.
+    pub fn preview(&self) -> (serde_json::Value, String) {
+        let text = self.text();
+        let (meta, svg) = text
+            .split_once('\n')
+            .unwrap_or_else(|| panic!("not a preview: {text}"));
+        (
+            serde_json::from_str(meta).expect("a JSON line"),
+            svg.to_string(),
+        )
+    }
+
     /// The value of header `name` (lower case).
     pub fn header(&self, name: &str) -> Option<&str> {
         self.headers

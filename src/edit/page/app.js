@@ -62,7 +62,10 @@ async function post(body) {
       showError(text);
     } else {
       showError("");
-      const answer = JSON.parse(text);
+      // A line of JSON, then the SVG as it is.
+      const nl = text.indexOf("\n");
+      const answer = JSON.parse(text.slice(0, nl));
+      answer.svg = text.slice(nl + 1);
       // The server settles guides to what the SVG stores; keep its copy.
       if (body.guides !== undefined && !app.pending) app.guides = answer.guides;
       show(answer);
