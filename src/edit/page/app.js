@@ -143,6 +143,8 @@ function buildControl(c) {
   label.append(name, value);
   box.append(label);
   const w = c.widget;
+  // A set shows its choices itself.
+  value.hidden = w.type === "set";
   const o = app.options;
   const changed = () => {
     value.textContent = Array.isArray(o[c.key])
