@@ -52,52 +52,42 @@ fn image_benches(c: &mut Criterion) {
         let options = session.state().unwrap()["options"].clone();
         let mut group = c.benchmark_group(format!("edit/{name}"));
         group.sample_size(20);
-        // f_l alternating: only stroke selection runs.
-        let detail: Vec<Vec<u8>> = [0.40, 0.45]
-            .iter()
-            .map(|f| {
-                let mut o = options.clone();
-                o["detail"] = json!([f, 0.7]);
-                change(&o, None)
-            })
-            .collect();
         let mut k = 0;
-        group.bench_function("detail-slider", |b| {
-            b.iter(|| {
-                k += 1;
-                answer(&mut session, &detail[k % 2])
-            })
-        });
-        // b_l alternating: stroke selection too.
-        let focus: Vec<Vec<u8>> = [0.2, 0.25]
-            .iter()
-            .map(|f| {
-                let mut o = options.clone();
-                o["focus"] = json!([f, 0.6]);
-                change(&o, None)
-            })
-            .collect();
-        group.bench_function("focus-slider", |b| {
-            b.iter(|| {
-                k += 1;
-                answer(&mut session, &focus[k % 2])
-            })
-        });
-        // T_h alternating: the salience cut and stroke selection.
-        let high: Vec<Vec<u8>> = [0.10, 0.12]
-            .iter()
-            .map(|t| {
-                let mut o = options.clone();
-                o["ridge-high"] = json!(t);
-                change(&o, None)
-            })
-            .collect();
-        group.bench_function("ridge-high-slider", |b| {
-            b.iter(|| {
-                k += 1;
-                answer(&mut session, &high[k % 2])
-            })
-        });
+        // Each slider between two values in turn: f_l and b_l re-run
+        // stroke selection only, T_h the salience cut and selection.
+        let sliders = [
+            (
+                "detail-slider",
+                "detail",
+                [json!([0.40, 0.7]), json!([0.45, 0.7])],
+            ),
+            (
+                "focus-slider",
+                "focus",
+                [json!([0.2, 0.6]), json!([0.25, 0.6])],
+            ),
+            (
+                "ridge-high-slider",
+                "ridge-high",
+                [json!(0.10), json!(0.12)],
+            ),
+        ];
+        for (bench, key, values) in sliders {
+            let bodies: Vec<Vec<u8>> = values
+                .iter()
+                .map(|v| {
+                    let mut o = options.clone();
+                    o[key] = v.clone();
+                    change(&o, None)
+                })
+                .collect();
+            group.bench_function(bench, |b| {
+                b.iter(|| {
+                    k += 1;
+                    answer(&mut session, &bodies[k % 2])
+                })
+            });
+        }
         // A new guide stroke each time (two guide lists in turn): every
         // stage runs, the fields under guidance first.
         let strokes: Vec<Vec<u8>> = [0.0, 9.0]
