@@ -1,7 +1,8 @@
 //! `fewlines edit` in a real browser: headless Chromium driven through
 //! chromedriver (tests/common/webdriver.rs). A slider changes the path
 //! count, a guide drawn with pointer events changes the strokes near it,
-//! the SVG export is the command line's bytes, and dragging orbits a mesh.
+//! the polyline, eraser and undo do what they say, the SVG export is the
+//! command line's bytes, and dragging orbits a mesh.
 //! Skipped without chromium and chromedriver, unless FEWLINES_REQUIRE_TOOLS.
 
 mod common;
@@ -106,6 +107,47 @@ fn sliders_guides_and_export_work_in_the_browser() {
         near_before, near_after,
         "the strokes near the guide did not change"
     );
+
+    // A polyline placed by clicks and ended with Enter, the eraser drawn
+    // over the pen's guide, and undo.
+    let to_screen = |x: f64, y: f64| (rect[0] + x * rect[2], rect[1] + y * rect[3]);
+    let guide_count = |d: &Driver| {
+        d.script("return window.fewlines.guides.length;", json!([]))
+            .as_u64()
+            .unwrap()
+    };
+    d.script(
+        "document.getElementById('tool-polyline').click();",
+        json!([]),
+    );
+    for (x, y) in [(100.0, 420.0), (250.0, 450.0), (400.0, 430.0)] {
+        d.drag(&[to_screen(x, y)]);
+    }
+    let n = changes(&d);
+    d.script(
+        "document.dispatchEvent(new KeyboardEvent('keydown', {key: 'Enter'}));",
+        json!([]),
+    );
+    d.wait_for(&settled(n + 1), "the redraw after the polyline");
+    assert_eq!(guide_count(&d), 2);
+    let polyline = d.script("return window.fewlines.guides[1];", json!([]));
+    d.script("document.getElementById('tool-eraser').click();", json!([]));
+    let n = changes(&d);
+    d.drag(&screen[8..12]);
+    d.wait_for(&settled(n + 1), "the redraw after erasing");
+    assert_eq!(
+        guide_count(&d),
+        1,
+        "the eraser removes the guide it touches"
+    );
+    assert_eq!(
+        d.script("return window.fewlines.guides[0];", json!([])),
+        polyline
+    );
+    let n = changes(&d);
+    d.script("document.getElementById('undo').click();", json!([]));
+    d.wait_for(&settled(n + 1), "the redraw after undo");
+    assert_eq!(guide_count(&d), 2, "undo brings the erased guide back");
 
     // Export the SVG as the page's link does, and run the copied command.
     let command = d
