@@ -191,13 +191,13 @@ fn image_exports_are_the_command_lines_bytes() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy(fixture("images/disk.png"), dir.path().join("disk.png")).unwrap();
     let e = Editor::start(&dir.path().join("disk.png"), &[]);
-    let change = r#"{"options":{"ridge-high":0.2,"detail":[0.3,0.7]},"output":{"style":"sumi"}}"#;
+    let change = r#"{"options":{"ridge-high":0.2,"detail":[0.3,0.7]},"output":{"style":"sumi","page":"A5"}}"#;
     let a = e.post("/api/change", change);
     assert_eq!(a.status, 200, "{}", a.text());
     let command = a.preview().0["command"].as_str().unwrap().to_string();
     assert_eq!(
         command,
-        "fewlines image disk.png -o disk.svg --detail 0.3,0.7 --ridge-high 0.2 --style sumi"
+        "fewlines image disk.png -o disk.svg --detail 0.3,0.7 --ridge-high 0.2 --page A5 --style sumi"
     );
     let args: Vec<&str> = command.split(' ').skip(1).collect();
     for (format, out) in [

@@ -234,6 +234,22 @@ function buildControls() {
     style.add(new Option(app.output.style, app.output.style, true, true));
   }
   style.addEventListener("change", () => { app.output.style = style.value; send(false); });
+  // The page size of the exports (PDF paper, SVG size); the preview stays
+  // on the canvas's grid.
+  const page = $("page");
+  if (app.output.page && ![...page.options].some((op) => op.value === app.output.page)) {
+    page.add(new Option(app.output.page, app.output.page));
+  }
+  page.value = app.output.page || "";
+  page.addEventListener("change", () => {
+    if (page.value) {
+      app.output.page = page.value;
+      delete app.output.width;
+    } else {
+      delete app.output.page;
+    }
+    send(false);
+  });
 }
 
 // ---- the canvas: guides, pointer tools, orbiting ----
