@@ -67,12 +67,14 @@ impl ImageSession {
 
     fn new(
         path: &Path,
-        pipeline: ImagePipeline,
+        mut pipeline: ImagePipeline,
         source: SourceImage,
         settings: OutputSettings,
         from_drawing: bool,
     ) -> Result<ImageSession> {
         let writing = OutputOptions::resolve(&settings)?;
+        // A new guide then recomputes only the rows it reaches.
+        pipeline.keep_bands(true);
         Ok(ImageSession {
             pipeline,
             input: crate::drawing::recorded_name(path),

@@ -30,7 +30,7 @@
 pub mod backend;
 
 use crate::raster::colour::{GradientKind, Planes};
-use crate::raster::fields::{FieldParams, Fields};
+use crate::raster::fields::{Band, FieldParams, Fields};
 use crate::raster::gradient::Gradient;
 use crate::raster::guidance::{self, GuidanceField};
 use crate::raster::load::{self, LoadedImage};
@@ -85,6 +85,8 @@ struct FieldsOut {
     gradient: Gradient,
     fields: Fields,
     gpu_ridges: Option<(f32, Ridges)>,
+    /// The bands of a CPU run, kept under [`ImagePipeline::keep_bands`].
+    bands: Vec<Band>,
 }
 
 /// A staged run of the image pipeline over one image (see the module docs).
@@ -108,6 +110,7 @@ pub struct ImagePipeline {
     cut: Option<(f32, Option<Linked>)>,
     strokes: Option<(StrokeParams, Vec<Stroke>)>,
     runs: StageRuns,
+    keep_bands: bool,
 }
 
 impl ImagePipeline {
@@ -131,6 +134,7 @@ impl ImagePipeline {
             cut: None,
             strokes: None,
             runs: StageRuns::default(),
+            keep_bands: false,
         }
     }
 
@@ -175,6 +179,14 @@ impl ImagePipeline {
     /// guided run without guidance).
     pub fn set_guidance(&mut self, curves: Option<Vec<Vec<Point>>>) {
         self.guidance = curves;
+    }
+
+    /// Keeps the fields stage's bands between runs (on the CPU), so that a
+    /// change of the guides recomputes only the rows it reaches, with the
+    /// same fields as a full run. Off by default: the bands hold about three
+    /// times the image in floats. The editor turns it on.
+    pub fn keep_bands(&mut self, on: bool) {
+        self.keep_bands = on;
     }
 
     /// How many times each stage has run.
@@ -295,19 +307,41 @@ impl ImagePipeline {
                     gradient: out.gradient,
                     fields,
                     gpu_ridges: ridge_low.zip(out.ridges),
+                    bands: Vec::new(),
                 }
             }
             None => {
                 // Under `auto` a fallback is final: later runs go to the CPU
                 // directly.
                 self.backend = Backend::Cpu;
-                let (gradient, fields) =
-                    stages::cpu_fields(&self.planes, size, &key.params, guide.as_ref());
+                let (gradient, fields, bands) = if self.keep_bands {
+                    let earlier = self
+                        .fields
+                        .as_ref()
+                        .filter(|f| {
+                            f.key.gradient == key.gradient
+                                && f.key.params == key.params
+                                && !f.bands.is_empty()
+                        })
+                        .map(|f| (&f.gradient, &f.bands[..]));
+                    stages::cpu_fields_reusing(
+                        &self.planes,
+                        size,
+                        &key.params,
+                        guide.as_ref(),
+                        earlier,
+                    )
+                } else {
+                    let (g, f) =
+                        stages::cpu_fields(&self.planes, size, &key.params, guide.as_ref());
+                    (g, f, Vec::new())
+                };
                 FieldsOut {
                     key,
                     gradient,
                     fields,
                     gpu_ridges: None,
+                    bands,
                 }
             }
         };
@@ -441,6 +475,31 @@ mod tests {
         // The fresh result equals a pipeline that ran once with them.
         let fresh = draw_image(&disk_and_bar(), p.options());
         assert_eq!(fresh.strokes.len(), after.strokes.len());
+    }
+
+    #[test]
+    fn kept_bands_give_the_fields_of_a_full_run() {
+        let guides = [
+            vec![vec![Point::new(5.0, 5.0), Point::new(70.0, 20.0)]],
+            vec![vec![Point::new(5.0, 40.0), Point::new(30.0, 55.0)]],
+            vec![],
+        ];
+        let mut kept = ImagePipeline::new(&disk_and_bar(), Backend::Cpu);
+        kept.keep_bands(true);
+        kept.run().unwrap();
+        for g in guides {
+            kept.set_guidance(Some(g.clone()));
+            kept.run().unwrap();
+            let mut fresh = ImagePipeline::new(&disk_and_bar(), Backend::Cpu);
+            fresh.set_guidance(Some(g));
+            fresh.run().unwrap();
+            let (a, b) = (kept.stages().unwrap(), fresh.stages().unwrap());
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a.fields.likelihood), bits(&b.fields.likelihood));
+            assert_eq!(bits(&a.fields.error_large), bits(&b.fields.error_large));
+            assert_eq!(a.paths, b.paths);
+        }
+        assert_eq!(kept.runs().fields, 4);
     }
 
     #[test]

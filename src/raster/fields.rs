@@ -90,6 +90,31 @@ pub fn feature_scale(e_small: f32, e_large: f32) -> f32 {
 /// Pixels with ĝ_i = 0 have no fitted line (every weight of eq. (2) is 0) and
 /// add nothing; their E is [`NO_LINE_ERROR`].
 pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
+    assemble(&compute_bands(grad, params, None), grad.width, grad.height)
+}
+
+/// One band of [`BAND_ROWS`] rows' share of [`compute_fields`]: the splats
+/// of its pixels (into its rows and a margin either side) and their fit
+/// errors. A caller that keeps them can recompute only the bands a change
+/// of the gradient reaches ([`bands_reading`]) and [`assemble`] the same
+/// fields, bit for bit, since the bands are summed in the same order.
+#[derive(Clone, Debug)]
+pub struct Band {
+    y0: i32,
+    acc: Vec<f32>,
+    rows: i32,
+    e_small: Vec<f32>,
+    e_large: Vec<f32>,
+}
+
+/// The bands of `grad`: each computed, or where `reuse` gives a band and
+/// says it need not be recomputed, taken from it (the same gradient rows,
+/// the same `params`).
+pub fn compute_bands(
+    grad: &Gradient,
+    params: &FieldParams,
+    reuse: Option<(&[Band], &[bool])>,
+) -> Vec<Band> {
     let (w, h) = (grad.width, grad.height);
     let (hd, hb) = (params.small_kernel, params.large_kernel);
     let kernels = Kernels::new(hd, hb, w);
@@ -99,17 +124,14 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
     let inv_hb2 = 1.0 / (hb * hb);
     let stride = w + SPLAT_LANES;
 
-    struct Band {
-        y0: i32,
-        acc: Vec<f32>,
-        rows: i32,
-        e_small: Vec<f32>,
-        e_large: Vec<f32>,
-    }
-
-    let results: Vec<Band> = bands
+    bands
         .par_iter()
         .map(|&band| {
+            if let Some((old, redo)) = reuse {
+                if let (Some(b), Some(false)) = (old.get(band), redo.get(band)) {
+                    return b.clone();
+                }
+            }
             let by0 = band * BAND_ROWS;
             let by1 = (by0 + BAND_ROWS).min(h);
             let y0 = by0 as i32 - margin;
@@ -162,8 +184,26 @@ pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
                 e_large,
             }
         })
-        .collect();
+        .collect()
+}
 
+/// Which bands of a `height`-row image must be recomputed when the
+/// gradient changed in the rows marked in `changed`: those with a pixel
+/// whose fit reads such a row (within floor(h_b) rows; one more is taken).
+pub fn bands_reading(changed: &[bool], height: usize, large_kernel: f32) -> Vec<bool> {
+    let reach = large_kernel.ceil() as usize + 1;
+    (0..height.div_ceil(BAND_ROWS))
+        .map(|band| {
+            let lo = (band * BAND_ROWS).saturating_sub(reach);
+            let hi = ((band + 1) * BAND_ROWS + reach).min(height);
+            changed[lo..hi].iter().any(|&c| c)
+        })
+        .collect()
+}
+
+/// The fields of a `width`×`height` image from its bands, summed in order.
+pub fn assemble(results: &[Band], w: usize, h: usize) -> Fields {
+    let stride = w + SPLAT_LANES;
     let mut likelihood = vec![0.0f32; w * h];
     let mut error_small = Vec::with_capacity(w * h);
     let mut error_large = Vec::with_capacity(w * h);

@@ -34,6 +34,50 @@ pub fn cpu_fields(
     (gradient, fields)
 }
 
+/// [`cpu_fields`], keeping the bands of the fields
+/// ([`fields::compute_bands`]) and, given the gradient and bands of an
+/// earlier run with the same `params`, recomputing only the bands that
+/// read a row where the (guided) gradient changed: a new guide costs the
+/// rows it reaches, with the same fields, bit for bit, as [`cpu_fields`].
+pub fn cpu_fields_reusing(
+    planes: &Planes,
+    (width, height): (usize, usize),
+    params: &FieldParams,
+    guide: Option<&GuidanceField>,
+    earlier: Option<(&Gradient, &[fields::Band])>,
+) -> (Gradient, Fields, Vec<fields::Band>) {
+    let mut gradient = planes.gradient(width, height);
+    if let Some(g) = guide {
+        guidance::apply(&mut gradient, g);
+    }
+    let redo = earlier.map(|(old, bands)| {
+        let changed: Vec<bool> = (0..height)
+            .map(|y| {
+                let row = y * width..(y + 1) * width;
+                let same_mag = gradient.mag[row.clone()]
+                    .iter()
+                    .zip(&old.mag[row.clone()])
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+                let same_dir = gradient.dir[row.clone()]
+                    .iter()
+                    .zip(&old.dir[row])
+                    .all(|(a, b)| {
+                        a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
+                    });
+                !(same_mag && same_dir)
+            })
+            .collect();
+        (
+            bands,
+            fields::bands_reading(&changed, height, params.large_kernel),
+        )
+    });
+    let bands = fields::compute_bands(&gradient, params, redo.as_ref().map(|(b, r)| (*b, &r[..])));
+    let mut out = fields::assemble(&bands, width, height);
+    renormalise(&mut out, guide);
+    (gradient, out, bands)
+}
+
 /// The guided renormalisation of the fields (§6), which always runs on the
 /// CPU; nothing without guidance.
 pub fn renormalise(fields: &mut Fields, guide: Option<&GuidanceField>) {
