@@ -144,13 +144,19 @@ impl MeshSession {
     pub fn preview(&mut self) -> Result<(String, usize)> {
         let mut grid = self.writing.clone();
         grid.size = Default::default();
-        let r = self.result()?;
-        let mut drawing = r.drawing.clone();
-        drawing.source = SourceImage::None;
-        let (bytes, _) = render::encode_parts(&drawing, r.parts.as_ref(), Format::Svg, &grid)?;
-        let svg = String::from_utf8(bytes)
+        self.result()?;
+        let r = self
+            .last
+            .as_mut()
+            .ok_or_else(|| Error::Internal("no mesh drawing".into()))?;
+        // The source left out for the preview, and put back, rather than
+        // the whole drawing copied.
+        let source = std::mem::replace(&mut r.drawing.source, SourceImage::None);
+        let encoded = render::encode_parts(&r.drawing, r.parts.as_ref(), Format::Svg, &grid);
+        r.drawing.source = source;
+        let svg = String::from_utf8(encoded?.0)
             .map_err(|e| Error::Internal(format!("the preview SVG is not UTF-8: {e}")))?;
-        Ok((svg, drawing.strokes.len()))
+        Ok((svg, r.drawing.strokes.len()))
     }
 
     /// The bytes `fewlines mesh` writes for this state in `format`.
