@@ -7,7 +7,6 @@ use fewlines::mesh::{
     draw_mesh, per_kind::kind_named, Estimator, GraphKind, MeshOptions, ModelScale, PerKindArg,
     Threshold, Units, MESH_KINDS,
 };
-use fewlines::render::PhysicalSize;
 use fewlines::style::spec::StyleSpec;
 use fewlines::LineKind;
 use std::path::PathBuf;
@@ -350,20 +349,15 @@ impl MeshArgs {
 /// stderr, and writes the drawing atomically.
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     let settings = args.out.settings();
-    let mut out = super::output::OutputArgs::resolve(&settings)?;
-    let mut result = draw_mesh(&args.input, &args.options_with_style(&out.style.spec))?;
-    if let Some(s) = result.mm_per_px {
-        out.size = match out.size {
-            PhysicalSize::Page(w, h) => PhysicalSize::PageAtScale(w, h, s),
-            _ => PhysicalSize::Scale(s),
-        };
-    }
+    // The style's per-kind order and graph take part in the drawing.
+    let style = super::output::OutputArgs::resolve(&settings)?.style;
+    let mut result = draw_mesh(&args.input, &args.options_with_style(&style.spec))?;
+    let out = fewlines::export::finish_mesh(&mut result, &settings)?;
     if let Ok(format) = fewlines::render::Format::from_path(&args.output) {
         for w in args.out.inapplicable(format) {
             eprintln!("fewlines: warning: {}: {w}", args.output.display());
         }
     }
-    result.drawing.provenance.output = Some(settings);
     args.source
         .apply(&mut result.drawing, &args.input, &args.output, false)?;
     for w in &result.warnings {

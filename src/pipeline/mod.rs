@@ -30,7 +30,7 @@
 pub mod backend;
 
 use crate::raster::colour::{GradientKind, Planes};
-use crate::raster::fields::{FieldParams, Fields};
+use crate::raster::fields::{Band, FieldParams, Fields};
 use crate::raster::gradient::Gradient;
 use crate::raster::guidance::{self, GuidanceField};
 use crate::raster::load::{self, LoadedImage};
@@ -54,6 +54,8 @@ pub struct StageRuns {
     pub ridges: u32,
     /// Linking: clusters and pixel paths.
     pub linking: u32,
+    /// The salience cut by T_h of contour linking's paths.
+    pub cut: u32,
     /// Stroke selection: width, opacity, omission.
     pub strokes: u32,
 }
@@ -85,6 +87,8 @@ struct FieldsOut {
     gpu_ridges: Option<(f32, Ridges)>,
     /// The guidance weight w_i of every pixel, under guidance.
     guided: Option<Vec<f32>>,
+    /// The bands of a CPU run, kept under [`ImagePipeline::keep_bands`].
+    bands: Vec<Band>,
 }
 
 /// A staged run of the image pipeline over one image (see the module docs).
@@ -103,8 +107,12 @@ pub struct ImagePipeline {
     fields: Option<FieldsOut>,
     ridges: Option<(f32, Ridges)>,
     linked: Option<(LinkKey, Linked)>,
+    /// The paths linking kept at T_h (`None` inside: all of them, under
+    /// paper linking), with the T_h cut at.
+    cut: Option<(f32, Option<Linked>)>,
     strokes: Option<(StrokeParams, Vec<Stroke>)>,
     runs: StageRuns,
+    keep_bands: bool,
 }
 
 impl ImagePipeline {
@@ -125,8 +133,10 @@ impl ImagePipeline {
             fields: None,
             ridges: None,
             linked: None,
+            cut: None,
             strokes: None,
             runs: StageRuns::default(),
+            keep_bands: false,
         }
     }
 
@@ -173,6 +183,14 @@ impl ImagePipeline {
         self.guidance = curves;
     }
 
+    /// Keeps the fields stage's bands between runs (on the CPU), so that a
+    /// change of the guides recomputes only the rows it reaches, with the
+    /// same fields as a full run. Off by default: the bands hold about three
+    /// times the image in floats. The editor turns it on.
+    pub fn keep_bands(&mut self, on: bool) {
+        self.keep_bands = on;
+    }
+
     /// How many times each stage has run.
     pub fn runs(&self) -> StageRuns {
         self.runs
@@ -189,6 +207,7 @@ impl ImagePipeline {
         self.run_fields()?;
         self.run_ridges();
         self.run_linking();
+        self.run_cut();
         self.run_strokes();
         Ok(())
     }
@@ -237,7 +256,8 @@ impl ImagePipeline {
     pub fn stages(&self) -> Option<Stages<'_>> {
         let f = self.fields.as_ref()?;
         let (_, ridges) = self.ridges.as_ref()?;
-        let (_, linked) = self.linked.as_ref()?;
+        let (_, all) = self.linked.as_ref()?;
+        let linked = self.cut.as_ref()?.1.as_ref().unwrap_or(all);
         Some(Stages {
             luminance: &self.planes.luminance,
             gradient: &f.gradient,
@@ -290,20 +310,42 @@ impl ImagePipeline {
                     fields,
                     gpu_ridges: ridge_low.zip(out.ridges),
                     guided: guide.map(|g| g.weight),
+                    bands: Vec::new(),
                 }
             }
             None => {
                 // Under `auto` a fallback is final: later runs go to the CPU
                 // directly.
                 self.backend = Backend::Cpu;
-                let (gradient, fields) =
-                    stages::cpu_fields(&self.planes, size, &key.params, guide.as_ref());
+                let (gradient, fields, bands) = if self.keep_bands {
+                    let earlier = self
+                        .fields
+                        .as_ref()
+                        .filter(|f| {
+                            f.key.gradient == key.gradient
+                                && f.key.params == key.params
+                                && !f.bands.is_empty()
+                        })
+                        .map(|f| (&f.gradient, &f.bands[..]));
+                    stages::cpu_fields_reusing(
+                        &self.planes,
+                        size,
+                        &key.params,
+                        guide.as_ref(),
+                        earlier,
+                    )
+                } else {
+                    let (g, f) =
+                        stages::cpu_fields(&self.planes, size, &key.params, guide.as_ref());
+                    (g, f, Vec::new())
+                };
                 FieldsOut {
                     key,
                     gradient,
                     fields,
                     gpu_ridges: None,
                     guided: guide.map(|g| g.weight),
+                    bands,
                 }
             }
         };
@@ -349,16 +391,34 @@ impl ImagePipeline {
             &self.options,
         );
         self.linked = Some((key, linked));
-        self.strokes = None;
+        self.cut = None;
         self.runs.linking += 1;
     }
 
+    fn run_cut(&mut self) {
+        let Some((_, linked)) = &self.linked else {
+            return;
+        };
+        let high = self.options.ridge_high;
+        if self
+            .cut
+            .as_ref()
+            .is_some_and(|(k, _)| k.to_bits() == high.to_bits())
+        {
+            return;
+        }
+        self.cut = Some((high, stages::cut(linked, &self.options)));
+        self.strokes = None;
+        self.runs.cut += 1;
+    }
+
     fn run_strokes(&mut self) {
-        let (Some(f), Some((_, ridges)), Some((_, linked))) =
-            (&self.fields, &self.ridges, &self.linked)
+        let (Some(f), Some((_, ridges)), Some((_, all)), Some((_, cut))) =
+            (&self.fields, &self.ridges, &self.linked, &self.cut)
         else {
             return;
         };
+        let linked = cut.as_ref().unwrap_or(all);
         let key = stages::strokes_key(&self.options);
         if self.strokes.as_ref().is_some_and(|(k, _)| *k == key) {
             return;
@@ -405,6 +465,7 @@ mod tests {
             fields: 1,
             ridges: 1,
             linking: 1,
+            cut: 1,
             strokes: 1,
         };
         assert_eq!(p.runs(), one);
@@ -427,6 +488,31 @@ mod tests {
     }
 
     #[test]
+    fn kept_bands_give_the_fields_of_a_full_run() {
+        let guides = [
+            vec![vec![Point::new(5.0, 5.0), Point::new(70.0, 20.0)]],
+            vec![vec![Point::new(5.0, 40.0), Point::new(30.0, 55.0)]],
+            vec![],
+        ];
+        let mut kept = ImagePipeline::new(&disk_and_bar(), Backend::Cpu);
+        kept.keep_bands(true);
+        kept.run().unwrap();
+        for g in guides {
+            kept.set_guidance(Some(g.clone()));
+            kept.run().unwrap();
+            let mut fresh = ImagePipeline::new(&disk_and_bar(), Backend::Cpu);
+            fresh.set_guidance(Some(g));
+            fresh.run().unwrap();
+            let (a, b) = (kept.stages().unwrap(), fresh.stages().unwrap());
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a.fields.likelihood), bits(&b.fields.likelihood));
+            assert_eq!(bits(&a.fields.error_large), bits(&b.fields.error_large));
+            assert_eq!(a.paths, b.paths);
+        }
+        assert_eq!(kept.runs().fields, 4);
+    }
+
+    #[test]
     fn each_option_invalidates_its_own_stage_and_those_after_it() {
         let mut p = ImagePipeline::new(&disk_and_bar(), Backend::Cpu);
         p.run().unwrap();
@@ -436,7 +522,11 @@ mod tests {
         });
         p.run().unwrap();
         let r = p.runs();
-        assert_eq!((r.fields, r.ridges, r.linking, r.strokes), (1, 1, 2, 2));
+        // Under contour linking T_h only cuts the traced paths.
+        assert_eq!(
+            (r.fields, r.ridges, r.linking, r.cut, r.strokes),
+            (1, 1, 1, 2, 2)
+        );
         p.set_options(ImageOptions {
             ridge_high: 0.2,
             ridge_low: 0.01,
@@ -444,14 +534,34 @@ mod tests {
         });
         p.run().unwrap();
         let r = p.runs();
-        assert_eq!((r.fields, r.ridges, r.linking, r.strokes), (1, 2, 3, 3));
+        assert_eq!(
+            (r.fields, r.ridges, r.linking, r.cut, r.strokes),
+            (1, 2, 2, 3, 3)
+        );
         p.set_guidance(Some(vec![vec![
             Point::new(5.0, 5.0),
             Point::new(70.0, 50.0),
         ]]));
         p.run().unwrap();
         let r = p.runs();
-        assert_eq!((r.fields, r.ridges, r.linking, r.strokes), (2, 3, 4, 4));
+        assert_eq!(
+            (r.fields, r.ridges, r.linking, r.cut, r.strokes),
+            (2, 3, 3, 4, 4)
+        );
+        // Under paper linking T_h is part of the linking.
+        p.set_options(ImageOptions {
+            linking: crate::raster::link::Linking::Paper,
+            ..ImageOptions::default()
+        });
+        p.run().unwrap();
+        p.set_options(ImageOptions {
+            linking: crate::raster::link::Linking::Paper,
+            ridge_high: 0.3,
+            ..ImageOptions::default()
+        });
+        p.run().unwrap();
+        let r = p.runs();
+        assert_eq!((r.linking, r.cut, r.strokes), (5, 6, 6));
         assert!(p.stages().is_some());
     }
 }

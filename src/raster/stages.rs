@@ -9,7 +9,7 @@ use super::fields::{self, FieldParams, Fields};
 use super::gradient::Gradient;
 use super::guidance::{self, GuidanceField};
 pub use super::link::Linked;
-use super::link::{self, LinkParams};
+use super::link::{self, LinkParams, Linking};
 use super::options::ImageOptions;
 use super::ridge::{self, Ridges};
 use super::strokes::{self, StrokeParams};
@@ -32,6 +32,50 @@ pub fn cpu_fields(
     let mut fields = fields::compute_fields(&gradient, params);
     renormalise(&mut fields, guide);
     (gradient, fields)
+}
+
+/// [`cpu_fields`], keeping the bands of the fields
+/// ([`fields::compute_bands`]) and, given the gradient and bands of an
+/// earlier run with the same `params`, recomputing only the bands that
+/// read a row where the (guided) gradient changed: a new guide costs the
+/// rows it reaches, with the same fields, bit for bit, as [`cpu_fields`].
+pub fn cpu_fields_reusing(
+    planes: &Planes,
+    (width, height): (usize, usize),
+    params: &FieldParams,
+    guide: Option<&GuidanceField>,
+    earlier: Option<(&Gradient, &[fields::Band])>,
+) -> (Gradient, Fields, Vec<fields::Band>) {
+    let mut gradient = planes.gradient(width, height);
+    if let Some(g) = guide {
+        guidance::apply(&mut gradient, g);
+    }
+    let redo = earlier.map(|(old, bands)| {
+        let changed: Vec<bool> = (0..height)
+            .map(|y| {
+                let row = y * width..(y + 1) * width;
+                let same_mag = gradient.mag[row.clone()]
+                    .iter()
+                    .zip(&old.mag[row.clone()])
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+                let same_dir = gradient.dir[row.clone()]
+                    .iter()
+                    .zip(&old.dir[row])
+                    .all(|(a, b)| {
+                        a[0].to_bits() == b[0].to_bits() && a[1].to_bits() == b[1].to_bits()
+                    });
+                !(same_mag && same_dir)
+            })
+            .collect();
+        (
+            bands,
+            fields::bands_reading(&changed, height, params.large_kernel),
+        )
+    });
+    let bands = fields::compute_bands(&gradient, params, redo.as_ref().map(|(b, r)| (*b, &r[..])));
+    let mut out = fields::assemble(&bands, width, height);
+    renormalise(&mut out, guide);
+    (gradient, out, bands)
 }
 
 /// The guided renormalisation of the fields (§6), which always runs on the
@@ -60,16 +104,22 @@ pub fn ridges(fields: &Fields, opts: &ImageOptions) -> Ridges {
 /// What the linking stage depends on besides the ridges and the fields.
 pub type LinkKey = LinkParams;
 
-/// The options the linking stage reads.
+/// The options the linking stage reads. Under contour linking T_h only
+/// cuts the traced chains by salience ([`cut`]), so it is left out: moving
+/// T_h re-runs the cut, not the tracing.
 pub fn link_key(opts: &ImageOptions) -> LinkKey {
-    opts.link_params()
+    let mut key = opts.link_params();
+    if key.linking == Linking::Contour {
+        key.high = f32::NEG_INFINITY;
+    }
+    key
 }
 
-/// The linking stage ([`super::link`]): contour chains kept by salience, or
-/// the paper's clusters (§4.2.1) with one path each (§4.2.2). Salience
-/// weighs each stroke by the side contrast of `planes` (CIELAB where they
-/// hold it) around it ([`link::sides`]), except where `guided` (the
-/// guidance weights) is positive.
+/// The linking stage ([`super::link`]): every contour chain with its
+/// salience (cut by T_h in [`cut`]), or the paper's clusters (§4.2.1) with
+/// one path each (§4.2.2). Salience weighs each stroke by the side contrast
+/// of `planes` (CIELAB where they hold it) around it ([`link::sides`]),
+/// except where `guided` (the guidance weights) is positive.
 pub fn link(
     ridges: &Ridges,
     fields: &Fields,
@@ -83,6 +133,28 @@ pub fn link(
     };
     let sides = link::sides::side_factors(ridges, &colour, opts.small_kernel, guided);
     link::link(ridges, &fields.likelihood, Some(&sides), &link_key(opts))
+}
+
+/// The salience cut of contour linking: the paths of `linked` with
+/// S ≥ T_h, in order (what [`link::link`] keeps at that T_h). `None` under
+/// paper linking, whose T_h is part of the linking itself.
+pub fn cut(linked: &Linked, opts: &ImageOptions) -> Option<Linked> {
+    if opts.linking != Linking::Contour {
+        return None;
+    }
+    let high = opts.ridge_high;
+    let (paths, salience) = linked
+        .paths
+        .iter()
+        .zip(&linked.salience)
+        .filter(|(_, s)| **s >= high)
+        .map(|(p, s)| (p.clone(), *s))
+        .unzip();
+    Some(Linked {
+        clusters: Vec::new(),
+        paths,
+        salience,
+    })
 }
 
 /// What stroke selection depends on besides the paths, ridges and fields.
