@@ -98,15 +98,11 @@ fn every_solid_stroke_carries_a_power_stroke_and_keeps_its_outline() {
             assert!(power.contains("powerstroke"), "{what} {style}");
             // The baked outlines are the very same: other programs draw what
             // they drew before.
-            assert!(!outlines(&plain).is_empty(), "{what} {style}");
-            assert_eq!(outlines(&plain), outlines(&power), "{what} {style}");
+            let baked = outlines(&power);
+            assert!(!baked.is_empty(), "{what} {style}");
+            assert_eq!(outlines(&plain), baked, "{what} {style}");
             let effects = effects(&power);
-            let doc = roxmltree::Document::parse(&power).unwrap();
-            let marks = doc
-                .descendants()
-                .filter(|n| n.has_tag_name("path"))
-                .filter(|n| outlines(&power).contains_key(n.attribute("id").unwrap()))
-                .count();
+            let marks = baked.len();
             // Every mark but the dashed ones (hidden lines).
             let o = editable(style, true);
             let px_per_mm = o.placement(&drawing).unwrap().px_per_mm();
@@ -181,9 +177,10 @@ fn inkscape_recomputes_the_outlines_the_svg_holds() {
             all.0 += failed;
             all.1 += total;
             let recomputed = std::fs::read_to_string(&output).unwrap();
+            let baked = outlines(&power);
             let changed = outlines(&recomputed)
                 .iter()
-                .filter(|(id, d)| outlines(&power).get(*id) != Some(*d))
+                .filter(|(id, d)| baked.get(*id) != Some(*d))
                 .count();
             assert!(
                 changed + failed >= total,

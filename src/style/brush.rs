@@ -201,9 +201,7 @@ pub fn outline(
     let half_width = centre.half_width(width, profile, closed, brush);
     let tapered = centre.tapers(width, closed, brush);
     let n = centre.cubics.len() as f64;
-    // A twentieth of the width (plus 1/50 px): below what a reader sees
-    // at the stroke's own scale, and half the nodes of a tenth of that.
-    let tolerance = 0.05 * width + 0.02;
+    let tolerance = outline_tolerance(width);
     let mut pieces = Vec::new();
     for (k, c) in centre.cubics.iter().enumerate() {
         let range = (k as f64 / n, (k + 1) as f64 / n);
@@ -237,6 +235,13 @@ pub fn outline(
     }
     out.close_path();
     out
+}
+
+/// How closely an outline of full `width` follows its half-width: a
+/// twentieth of the width (plus 1/50 px), below what a reader sees at the
+/// stroke's own scale, and half the nodes of a tenth of that.
+pub(super) fn outline_tolerance(width: f64) -> f64 {
+    0.05 * width + 0.02
 }
 
 fn left_end(path: &BezPath) -> Point {

@@ -4,7 +4,7 @@
 //! follow. The knots reproduce the baked outline of [`super::outline`]: see
 //! docs/ARCHITECTURE.md, "Editable strokes".
 
-use super::brush::{Brush, Centre};
+use super::brush::{outline_tolerance, Brush, Centre};
 use kurbo::BezPath;
 
 /// The half-width is sampled at the sevenths of each Bézier segment
@@ -71,10 +71,9 @@ pub fn power_stroke(
     let mut samples = vec![at(0.0)];
     samples.extend(times.into_iter().map(at));
     samples.push(at(n));
-    // Within the tolerance the outline is fitted to (brush.rs: a twentieth
-    // of the width plus 1/50 px), with a fifth to spare for what lies
-    // between samples.
-    let tolerance = 0.8 * (0.05 * width + 0.02);
+    // Within the outline's own tolerance, with a fifth to spare for what
+    // lies between samples.
+    let tolerance = 0.8 * outline_tolerance(width);
     let mut keep = vec![false; samples.len()];
     keep[0] = true;
     keep[samples.len() - 1] = true;
@@ -217,7 +216,10 @@ mod tests {
                 (interpolate(&knots, t) - exact(t / 4.0)).abs()
             })
             .fold(0.0, f64::max);
-        assert!(worst <= 0.05 * width + 0.02 + 1e-9, "worst miss {worst}");
+        assert!(
+            worst <= outline_tolerance(width) + 1e-9,
+            "worst miss {worst}"
+        );
         // Far fewer knots than samples, but more than a constant needs.
         assert!(p.knots.len() >= 3 && p.knots.len() < 20, "{:?}", p.knots);
         assert!(p.knots.windows(2).all(|w| w[0].0 < w[1].0));

@@ -21,6 +21,7 @@
 //! this measure ranks strokes better than mean L times length alone (ODS
 //! 0.591 against 0.553 with the same strokes; BENCHMARKS.md).
 
+use super::super::box_means::BoxMeans;
 use super::super::ridge::Ridges;
 
 /// Length, in pixels, at which a stroke's length factor reaches 1 − 1/e: a
@@ -49,32 +50,20 @@ pub const SALIENCE_GAIN: f32 = 2.0;
 /// pixels inside). One summed-area table: linear in the number of pixels.
 pub fn surround(ridges: &Ridges, likelihood: &[f32], large_kernel: f32) -> Vec<f32> {
     let (w, h) = (ridges.width, ridges.height);
-    let r = (SURROUND_RADIUS * large_kernel).floor().max(1.0) as usize;
-    // Summed-area table with one zero row and column in front, in f64 so
-    // that sums over a large image keep their low bits.
-    let stride = w + 1;
-    let mut table = vec![0.0f64; stride * (h + 1)];
-    for y in 0..h {
-        let mut row = 0.0f64;
-        for x in 0..w {
-            let i = y * w + x;
-            if ridges.is_ridge[i] {
-                row += f64::from(likelihood[i]);
-            }
-            table[(y + 1) * stride + x + 1] = table[y * stride + x + 1] + row;
-        }
-    }
-    let mut out = vec![0.0f32; w * h];
-    for y in 0..h {
-        let (y0, y1) = (y.saturating_sub(r), (y + r + 1).min(h));
-        for x in 0..w {
-            let (x0, x1) = (x.saturating_sub(r), (x + r + 1).min(w));
-            let sum = table[y1 * stride + x1] - table[y0 * stride + x1] - table[y1 * stride + x0]
-                + table[y0 * stride + x0];
-            out[y * w + x] = (sum / ((x1 - x0) * (y1 - y0)) as f64) as f32;
-        }
-    }
-    out
+    let r = (SURROUND_RADIUS * large_kernel).floor().max(1.0);
+    let on_ridges: Vec<f32> = likelihood
+        .iter()
+        .zip(&ridges.is_ridge)
+        .map(|(&l, &ridge)| if ridge { l } else { 0.0 })
+        .collect();
+    let means = BoxMeans::new(&[&on_ridges], w, h);
+    let mut mean = [0.0f64];
+    (0..w * h)
+        .map(|i| {
+            means.mean((i % w) as f32, (i / w) as f32, r, &mut mean);
+            mean[0] as f32
+        })
+        .collect()
 }
 
 /// Salience of a stroke over `pixels` (see the module): its mean likelihood
