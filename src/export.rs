@@ -5,7 +5,7 @@
 
 use crate::mesh::MeshResult;
 use crate::render::{OutputOptions, OutputSettings, PhysicalSize};
-use crate::{Drawing, Result};
+use crate::Drawing;
 use kurbo::Point;
 
 /// Completes an image drawing the way `fewlines image` does: the name of
@@ -25,10 +25,13 @@ pub fn finish_image(
 }
 
 /// Completes a mesh drawing the way `fewlines mesh` does and gives what the
-/// writers read: `settings` resolved, the size following the model under
-/// `--model-scale`, and the settings record in the provenance.
-pub fn finish_mesh(result: &mut MeshResult, settings: &OutputSettings) -> Result<OutputOptions> {
-    let mut out = OutputOptions::resolve(settings)?;
+/// writers read: `out` (`settings` resolved) with the size following the
+/// model under `--model-scale`, and the settings record in the provenance.
+pub fn finish_mesh(
+    result: &mut MeshResult,
+    settings: &OutputSettings,
+    mut out: OutputOptions,
+) -> OutputOptions {
     if let Some(s) = result.mm_per_px {
         out.size = match out.size {
             PhysicalSize::Page(w, h) => PhysicalSize::PageAtScale(w, h, s),
@@ -36,5 +39,5 @@ pub fn finish_mesh(result: &mut MeshResult, settings: &OutputSettings) -> Result
         };
     }
     result.drawing.provenance.output = Some(settings.clone());
-    Ok(out)
+    out
 }

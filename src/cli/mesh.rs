@@ -350,9 +350,9 @@ impl MeshArgs {
 pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
     let settings = args.out.settings();
     // The style's per-kind order and graph take part in the drawing.
-    let style = super::output::OutputArgs::resolve(&settings)?.style;
-    let mut result = draw_mesh(&args.input, &args.options_with_style(&style.spec))?;
-    let out = fewlines::export::finish_mesh(&mut result, &settings)?;
+    let resolved = super::output::OutputArgs::resolve(&settings)?;
+    let mut result = draw_mesh(&args.input, &args.options_with_style(&resolved.style.spec))?;
+    let out = fewlines::export::finish_mesh(&mut result, &settings, resolved);
     if let Ok(format) = fewlines::render::Format::from_path(&args.output) {
         for w in args.out.inapplicable(format) {
             eprintln!("fewlines: warning: {}: {w}", args.output.display());

@@ -167,7 +167,7 @@ impl MeshSession {
             .last
             .clone()
             .ok_or_else(|| Error::Internal("no mesh drawing".into()))?;
-        let out = finish_mesh(&mut r, &settings)?;
+        let out = finish_mesh(&mut r, &settings, self.writing.clone());
         Ok(render::encode_parts(&r.drawing, r.parts.as_ref(), format, &out)?.0)
     }
 

@@ -22,16 +22,9 @@
 /// or zero).
 pub fn reference(weights: &[f32]) -> f32 {
     let mut w: Vec<f32> = weights.iter().copied().filter(|x| x.is_finite()).collect();
-    if w.is_empty() {
-        return 1.0;
-    }
-    let k = ((w.len() - 1) as f64 * 0.9).round() as usize;
-    let (_, r, _) = w.select_nth_unstable_by(k, f32::total_cmp);
-    if *r > 0.0 {
-        *r
-    } else {
-        1.0
-    }
+    super::threshold::percentile(&mut w, 90.0)
+        .filter(|&r| r > 0.0)
+        .unwrap_or(1.0)
 }
 
 /// How the width follows the curvature (`--weight`).
