@@ -1,52 +1,85 @@
-//! Prints the wall time of each phase of `fewlines image` for one file, for
-//! finding where a whole-process run spends its time:
-//! `cargo run --release --example phase_times -- IMAGE`.
+//! Prints the wall time of each phase of `fewlines image` at the defaults
+//! (contour linking, colour gradient) for one file, for finding where a
+//! whole-process run spends its time:
+//! `cargo run --release --example phase_times -- IMAGE [REPEATS]`.
+//! Each phase is run REPEATS times (default 5) and the median is printed.
 
-use fewlines::pipeline::ImagePipeline;
-use fewlines::raster::{cluster, extract, fields, gradient, load, ridge, ImageOptions};
+use fewlines::raster::colour::{GradientKind, Planes};
+use fewlines::raster::{fields, link, load, ridge, stages, ImageOptions};
 use std::time::Instant;
 
+fn median_ms<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut times = Vec::with_capacity(repeats);
+    let mut last = None;
+    for _ in 0..repeats {
+        let t = Instant::now();
+        let out = f();
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        last = Some(out);
+    }
+    times.sort_by(f64::total_cmp);
+    (times[repeats / 2], last.expect("at least one repeat"))
+}
+
 fn main() {
-    let path = std::env::args().nth(1).expect("usage: phase_times IMAGE");
+    let mut args = std::env::args().skip(1);
+    let path = args.next().expect("usage: phase_times IMAGE [REPEATS]");
+    let repeats: usize = args.next().map_or(5, |r| r.parse().expect("REPEATS"));
     let opts = ImageOptions::default();
-    let t = Instant::now();
-    let mut last = 0.0;
-    let mut lap = |name: &str| {
-        let now = t.elapsed().as_secs_f64() * 1e3;
-        println!("{name:>12}: {:7.1} ms", now - last);
-        last = now;
+    let mut total = 0.0;
+    let mut lap = |name: &str, ms: f64| {
+        total += ms;
+        println!("{name:>12}: {ms:7.1} ms");
     };
-    let loaded = load::load_image(path.as_ref(), &opts.limits()).expect("load");
-    lap("decode");
-    let (w, h) = (
-        loaded.image.width() as usize,
-        loaded.image.height() as usize,
-    );
-    let lum = load::luminance(&loaded.image);
-    lap("luminance");
-    let grad = gradient::sobel(&lum, w, h);
-    lap("gradient");
-    let f = fields::compute_fields(&grad, &opts.field_params());
-    lap("fields");
-    let r = ridge::find_ridges(&f.likelihood, w, h, opts.ridge_low);
-    lap("ridges");
-    let params = opts.link_params().cluster_params();
-    let c = cluster::cluster_ridges(&r, &f.likelihood, &params);
-    lap("clusters");
-    let mut scratch = extract::Scratch::new(w * h);
-    let n: usize = c
+    let (ms, loaded) = median_ms(repeats, || {
+        load::load_image(path.as_ref(), &opts.limits()).expect("load")
+    });
+    lap("decode", ms);
+    let image = &loaded.image;
+    let (w, h) = (image.width() as usize, image.height() as usize);
+    let (ms, planes) = median_ms(repeats, || Planes::of(image, GradientKind::Colour));
+    lap("planes", ms);
+    let (ms, grad) = median_ms(repeats, || planes.gradient(w, h));
+    lap("gradient", ms);
+    let (ms, f) = median_ms(repeats, || {
+        fields::compute_fields(&grad, &opts.field_params())
+    });
+    lap("fields", ms);
+    let (ms, r) = median_ms(repeats, || {
+        ridge::find_ridges(&f.likelihood, w, h, opts.ridge_low)
+    });
+    lap("ridges", ms);
+    let colour: Vec<&[f32]> = planes
+        .lab
+        .as_ref()
+        .expect("colour planes")
         .iter()
-        .map(|c| usize::from(extract::main_path(c, &r, &mut scratch).is_some()))
-        .sum();
-    lap("extract(1t)");
-    let mut pipeline = ImagePipeline::from_loaded(loaded, "", opts.clone());
-    pipeline.run().expect("CPU backend");
-    lap("all stages");
+        .map(Vec::as_slice)
+        .collect();
+    let (ms, sides) = median_ms(repeats, || {
+        link::sides::side_factors(&r, &colour, opts.small_kernel, None)
+    });
+    lap("sides", ms);
+    let (ms, linked) = median_ms(repeats, || {
+        link::link(&r, &f.likelihood, Some(&sides), &stages::link_key(&opts))
+    });
+    lap("linking", ms);
+    let cut = stages::cut(&linked, &opts).expect("contour linking");
+    let (ms, strokes) = median_ms(repeats, || stages::strokes(&cut, &r, &f, &opts));
+    lap("strokes", ms);
+    println!("{:>12}: {total:7.1} ms", "sum");
+    let mut pipeline = fewlines::pipeline::ImagePipeline::from_loaded(loaded, "", opts.clone());
     let drawing = pipeline.drawing().expect("CPU backend");
-    lap("strokes");
-    let svg = fewlines::render::svg::to_string(&drawing);
-    lap("svg");
-    fewlines::render::write_atomic("/tmp/phase_times.svg".as_ref(), svg.as_bytes()).unwrap();
-    lap("write");
-    println!("{n} paths, {} strokes", drawing.strokes.len());
+    let (ms, svg) = median_ms(repeats, || fewlines::render::svg::to_string(&drawing));
+    println!("{:>12}: {ms:7.1} ms", "svg");
+    let (ms, ()) = median_ms(repeats, || {
+        fewlines::render::write_atomic("/tmp/phase_times.svg".as_ref(), svg.as_bytes()).unwrap()
+    });
+    println!("{:>12}: {ms:7.1} ms", "write");
+    println!(
+        "{} paths, {} strokes ({} in the drawing)",
+        linked.paths.len(),
+        strokes.len(),
+        drawing.strokes.len()
+    );
 }

@@ -7,9 +7,11 @@
 //! lets the most extreme pixel of each picture decide what f_l, f_h, b_l
 //! and b_h mean (docs/ARCHITECTURE.md, "Feature scale and blurriness").
 
-use super::fit::{fit_two, FitScratch, Kernels};
+use super::fit::Kernels;
+use super::fit_block::{fit_block, BlockScratch, PaddedGradient, LANES};
 use super::gradient::Gradient;
 use super::likelihood::{splat, Accumulator, SPLAT_LANES};
+use super::simd::{self, Isa};
 use rayon::prelude::*;
 
 /// β of eq. (6), which scales the small fitting errors into [0, 1].
@@ -90,7 +92,18 @@ pub fn feature_scale(e_small: f32, e_large: f32) -> f32 {
 /// Pixels with ĝ_i = 0 have no fitted line (every weight of eq. (2) is 0) and
 /// add nothing; their E is [`NO_LINE_ERROR`].
 pub fn compute_fields(grad: &Gradient, params: &FieldParams) -> Fields {
-    assemble(&compute_bands(grad, params, None), grad.width, grad.height)
+    compute_fields_on(simd::active(), grad, params)
+}
+
+/// [`compute_fields`] with the per-pixel loops compiled for `isa` (the same
+/// fields on every instruction set; see [`simd`]).
+pub fn compute_fields_on(isa: Isa, grad: &Gradient, params: &FieldParams) -> Fields {
+    assemble_on(
+        isa,
+        &compute_bands_on(isa, grad, params, None),
+        grad.width,
+        grad.height,
+    )
 }
 
 /// One band of [`BAND_ROWS`] rows' share of [`compute_fields`]: the splats
@@ -115,15 +128,28 @@ pub fn compute_bands(
     params: &FieldParams,
     reuse: Option<(&[Band], &[bool])>,
 ) -> Vec<Band> {
-    let (w, h) = (grad.width, grad.height);
-    let (hd, hb) = (params.small_kernel, params.large_kernel);
-    let kernels = Kernels::new(hd, hb, w);
-    // A splat reaches at most |c_i| + h ≤ 2h rows from its pixel.
-    let margin = (2.0 * hb).ceil() as i32 + 1;
-    let bands: Vec<usize> = (0..h.div_ceil(BAND_ROWS)).collect();
-    let inv_hb2 = 1.0 / (hb * hb);
-    let stride = w + SPLAT_LANES;
+    compute_bands_on(simd::active(), grad, params, reuse)
+}
 
+/// [`compute_bands`] with the per-pixel loops compiled for `isa`.
+pub fn compute_bands_on(
+    isa: Isa,
+    grad: &Gradient,
+    params: &FieldParams,
+    reuse: Option<(&[Band], &[bool])>,
+) -> Vec<Band> {
+    let (w, h) = (grad.width, grad.height);
+    let kernels = Kernels::new(params.small_kernel, params.large_kernel, w);
+    let padded = PaddedGradient::new(grad, &kernels);
+    let offsets = padded.offsets(&kernels);
+    let bands: Vec<usize> = (0..h.div_ceil(BAND_ROWS)).collect();
+    let setup = BandSetup {
+        grad,
+        radii: (params.small_kernel, params.large_kernel),
+        padded: &padded,
+        kernels: &kernels,
+        offsets: &offsets,
+    };
     bands
         .par_iter()
         .map(|&band| {
@@ -132,59 +158,96 @@ pub fn compute_bands(
                     return b.clone();
                 }
             }
-            let by0 = band * BAND_ROWS;
-            let by1 = (by0 + BAND_ROWS).min(h);
-            let y0 = by0 as i32 - margin;
-            let rows = (by1 - by0) as i32 + 2 * margin;
-            let mut acc = vec![0.0f32; rows as usize * stride];
-            let mut e_small = vec![NO_LINE_ERROR; (by1 - by0) * w];
-            let mut e_large = vec![NO_LINE_ERROR; (by1 - by0) * w];
-            let mut fit_scratch = FitScratch::default();
-            let mut accum = Accumulator {
-                values: &mut acc,
-                width: w,
-                stride,
-                y0,
-                rows,
-                image_height: h as i32,
-            };
-            for y in by0..by1 {
-                for x in 0..w {
-                    let i = y * w + x;
-                    let g = grad.mag[i];
-                    if g == 0.0 {
-                        continue;
+            simd::run(
+                isa,
+                #[inline(always)]
+                || compute_band(&setup, band),
+            )
+        })
+        .collect()
+}
+
+/// What every band of one [`compute_bands_on`] reads.
+struct BandSetup<'a> {
+    grad: &'a Gradient,
+    /// h_d and h_b.
+    radii: (f32, f32),
+    padded: &'a PaddedGradient,
+    kernels: &'a Kernels,
+    offsets: &'a [isize],
+}
+
+/// One band: the fits of its pixels, a block of [`LANES`] at a time, and
+/// their splats in pixel order.
+#[inline(always)]
+fn compute_band(setup: &BandSetup, band: usize) -> Band {
+    let BandSetup {
+        grad,
+        radii: (hd, hb),
+        padded,
+        kernels,
+        offsets,
+    } = *setup;
+    let (w, h) = (grad.width, grad.height);
+    // A splat reaches at most |c_i| + h ≤ 2h rows from its pixel.
+    let margin = (2.0 * hb).ceil() as i32 + 1;
+    let inv_hb2 = 1.0 / (hb * hb);
+    let stride = w + SPLAT_LANES;
+    let by0 = band * BAND_ROWS;
+    let by1 = (by0 + BAND_ROWS).min(h);
+    let y0 = by0 as i32 - margin;
+    let rows = (by1 - by0) as i32 + 2 * margin;
+    let mut acc = vec![0.0f32; rows as usize * stride];
+    let mut e_small = vec![NO_LINE_ERROR; (by1 - by0) * w];
+    let mut e_large = vec![NO_LINE_ERROR; (by1 - by0) * w];
+    let mut scratch = BlockScratch::default();
+    let mut accum = Accumulator {
+        values: &mut acc,
+        width: w,
+        stride,
+        y0,
+        rows,
+        image_height: h as i32,
+    };
+    for y in by0..by1 {
+        for x0 in (0..w).step_by(LANES) {
+            let row = &grad.mag[y * w + x0..y * w + (x0 + LANES).min(w)];
+            if row.iter().all(|&g| g == 0.0) {
+                continue;
+            }
+            let fits = fit_block(padded, kernels, offsets, (x0, y), &mut scratch);
+            for (&g, (x, (fd, fb))) in row.iter().zip((x0..).zip(fits)) {
+                if g == 0.0 {
+                    continue;
+                }
+                let ed = fd.map_or(NO_LINE_ERROR, |f| f.error);
+                let eb = fb.map_or(NO_LINE_ERROR, |f| f.error);
+                let local = (y - by0) * w + x;
+                e_small[local] = ed;
+                e_large[local] = eb;
+                let b = blurriness(ed, eb);
+                if let Some(fit) = fd {
+                    let weight = (1.0 - b) * g * (1.0 - ed) * inv_hb2; // eqs. (7), (9)
+                    if weight > 0.0 {
+                        splat(&mut accum, x, y, &fit, hd, weight);
                     }
-                    let (fd, fb) = fit_two(grad, x, y, &kernels, &mut fit_scratch);
-                    let ed = fd.map_or(NO_LINE_ERROR, |f| f.error);
-                    let eb = fb.map_or(NO_LINE_ERROR, |f| f.error);
-                    let local = (y - by0) * w + x;
-                    e_small[local] = ed;
-                    e_large[local] = eb;
-                    let b = blurriness(ed, eb);
-                    if let Some(fit) = fd {
-                        let weight = (1.0 - b) * g * (1.0 - ed) * inv_hb2; // eqs. (7), (9)
-                        if weight > 0.0 {
-                            splat(&mut accum, x, y, &fit, hd, weight);
-                        }
-                    }
-                    if let Some(fit) = fb {
-                        let weight = b * g * (1.0 - eb) * inv_hb2; // eqs. (8), (9)
-                        if weight > 0.0 {
-                            splat(&mut accum, x, y, &fit, hb, weight);
-                        }
+                }
+                if let Some(fit) = fb {
+                    let weight = b * g * (1.0 - eb) * inv_hb2; // eqs. (8), (9)
+                    if weight > 0.0 {
+                        splat(&mut accum, x, y, &fit, hb, weight);
                     }
                 }
             }
-            Band {
-                y0,
-                acc,
-                rows,
-                e_small,
-                e_large,
-            }
-        })
-        .collect()
+        }
+    }
+    Band {
+        y0,
+        acc,
+        rows,
+        e_small,
+        e_large,
+    }
 }
 
 /// Which bands of a `height`-row image must be recomputed when the
@@ -203,6 +266,20 @@ pub fn bands_reading(changed: &[bool], height: usize, large_kernel: f32) -> Vec<
 
 /// The fields of a `width`×`height` image from its bands, summed in order.
 pub fn assemble(results: &[Band], w: usize, h: usize) -> Fields {
+    assemble_on(simd::active(), results, w, h)
+}
+
+/// [`assemble`] with its loops compiled for `isa`.
+pub fn assemble_on(isa: Isa, results: &[Band], w: usize, h: usize) -> Fields {
+    simd::run(
+        isa,
+        #[inline(always)]
+        || assemble_bands(results, w, h),
+    )
+}
+
+#[inline(always)]
+fn assemble_bands(results: &[Band], w: usize, h: usize) -> Fields {
     let stride = w + SPLAT_LANES;
     let mut likelihood = vec![0.0f32; w * h];
     let mut error_small = Vec::with_capacity(w * h);

@@ -46,15 +46,15 @@ pub struct Kernels {
     /// h_b, the large kernel radius.
     pub large_radius: f32,
     /// How many offsets (the first ones) lie in the small disk.
-    small_count: usize,
+    pub(super) small_count: usize,
     /// Offsets (dx, dy) with dx² + dy² ≤ h_b², by distance, then dy, then dx.
-    dx: Vec<f32>,
-    dy: Vec<f32>,
+    pub(super) dx: Vec<f32>,
+    pub(super) dy: Vec<f32>,
     /// The moment terms [1, dx, dy, dx·dx, dx·dy, dy·dy] of each offset.
-    terms: Vec<[f32; 6]>,
+    pub(super) terms: Vec<[f32; 6]>,
     /// Integer offsets and the row-major index offset dy·width + dx.
-    ix: Vec<i32>,
-    iy: Vec<i32>,
+    pub(super) ix: Vec<i32>,
+    pub(super) iy: Vec<i32>,
     index: Vec<isize>,
     /// floor(h_b): pixels at least this far from every border need no
     /// bounds checks.
@@ -115,6 +115,11 @@ impl Kernels {
     /// Whether the kernels hold no offsets (never: the centre is one).
     pub fn is_empty(&self) -> bool {
         self.dx.is_empty()
+    }
+
+    /// floor(h_b): how far from a pixel its kernels read.
+    pub(super) fn reach_pixels(&self) -> usize {
+        self.reach as usize
     }
 
     /// Number of offsets in the small disk.
@@ -237,41 +242,79 @@ fn abs_distance_sum(w: &[f32], dx: &[f32], dy: &[f32], n: [f32; 2], offset: f32)
     (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
-/// The line through the weighted mean along the smallest principal axis,
-/// its error (eq. (1)) and the short radius of K'_i, from the moments `m`
-/// and the weights of the first offsets of `kernels`.
-fn finish(m: &[f32; 6], radius: f32, weights: &[f32], kernels: &Kernels) -> Option<LineFit> {
-    let [s0, sx, sy, sxx, sxy, syy] = *m;
-    if s0 <= f32::EPSILON {
-        return None;
+/// The total-least-squares line of a pixel's weighted moments, before the
+/// distance sum that sets the short radius of K'_i.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Line {
+    /// Fitting error E of eq. (1).
+    pub error: f32,
+    /// Unit normal n of the line.
+    pub normal: [f32; 2],
+    /// Weighted mean offset (the centre c_i).
+    pub centre: [f32; 2],
+    /// n · centre: the line is n · p = offset.
+    pub offset: f32,
+    /// Σ w.
+    pub weight_sum: f32,
+}
+
+impl Line {
+    /// The line through the weighted mean along the smallest principal
+    /// axis of the moments `m`, and its error (eq. (1)); `None` where the
+    /// weights sum to zero.
+    #[inline(always)]
+    pub(super) fn of_moments(m: &[f32; 6], radius: f32) -> Option<Line> {
+        let [s0, sx, sy, sxx, sxy, syy] = *m;
+        if s0 <= f32::EPSILON {
+            return None;
+        }
+        let (mx, my) = (sx / s0, sy / s0);
+        let cxx = (sxx / s0 - mx * mx).max(0.0);
+        let cxy = sxy / s0 - mx * my;
+        let cyy = (syy / s0 - my * my).max(0.0);
+        let (lambda_min, n) = smallest_eigen(cxx, cxy, cyy);
+        // eq. (1): E = (1/h²) Σ w (nᵀp + d)² / Σ w, which is the smallest
+        // eigenvalue of the weighted covariance over h², as the total-least-
+        // squares line passes through the weighted mean.
+        let error = (lambda_min / (radius * radius)).clamp(0.0, 1.0);
+        Some(Line {
+            error,
+            normal: n,
+            centre: [mx, my],
+            offset: n[0] * mx + n[1] * my,
+            weight_sum: s0,
+        })
     }
-    let (mx, my) = (sx / s0, sy / s0);
-    let cxx = (sxx / s0 - mx * mx).max(0.0);
-    let cxy = sxy / s0 - mx * my;
-    let cyy = (syy / s0 - my * my).max(0.0);
-    let (lambda_min, n) = smallest_eigen(cxx, cxy, cyy);
-    // eq. (1): E = (1/h²) Σ w (nᵀp + d)² / Σ w, which is the smallest
-    // eigenvalue of the weighted covariance over h², as the total-least-
-    // squares line passes through the weighted mean.
-    let error = (lambda_min / (radius * radius)).clamp(0.0, 1.0);
-    let offset = n[0] * mx + n[1] * my;
+
+    /// The fit, given `dist` = Σ w·|n·p − offset| over the kernel.
+    #[inline(always)]
+    pub(super) fn with_distance_sum(self, dist: f32, radius: f32) -> LineFit {
+        LineFit {
+            error: self.error,
+            normal: self.normal,
+            centre: self.centre,
+            short_radius: (GAMMA * dist / self.weight_sum).clamp(MIN_SHORT_RADIUS, radius),
+        }
+    }
+}
+
+/// The line fit from the moments `m` and the weights of the first offsets
+/// of `kernels`.
+fn finish(m: &[f32; 6], radius: f32, weights: &[f32], kernels: &Kernels) -> Option<LineFit> {
+    let line = Line::of_moments(m, radius)?;
     let dist = abs_distance_sum(
         weights,
         &kernels.dx[..weights.len()],
         &kernels.dy[..weights.len()],
-        n,
-        offset,
+        line.normal,
+        line.offset,
     );
-    Some(LineFit {
-        error,
-        normal: n,
-        centre: [mx, my],
-        short_radius: (GAMMA * dist / s0).clamp(MIN_SHORT_RADIUS, radius),
-    })
+    Some(line.with_distance_sum(dist, radius))
 }
 
 /// The smaller eigenvalue of the symmetric 2×2 matrix [[a, b], [b, c]] and
 /// its unit eigenvector.
+#[inline(always)]
 pub fn smallest_eigen(a: f32, b: f32, c: f32) -> (f32, [f32; 2]) {
     let half_tr = 0.5 * (a + c);
     let disc = (0.25 * (a - c) * (a - c) + b * b).sqrt();

@@ -2,6 +2,7 @@
 //! kernel K'_i, for accumulation into the global likelihood (eqs. (4), (9)).
 
 use super::fit::LineFit;
+use super::simd::Lanes;
 
 /// The uniform cubic B-spline basis function, support [−2, 2], peak 2/3.
 pub fn cubic_bspline(t: f32) -> f32 {
@@ -78,6 +79,7 @@ pub struct Accumulator<'a> {
 /// L_i(x, h) = φ_i(x − c_i) · (h² − ((x − c_i)·n_i)²) / h².
 /// The ellipse has the long radius h along the line and the short radius of
 /// `fit` along n_i; pixel centres are sampled.
+#[inline(always)]
 pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32, weight: f32) {
     let [nx, ny] = fit.normal;
     let (tx, ty) = (-ny, nx);
@@ -121,20 +123,54 @@ pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32,
         // Every pixel of the span lies inside the ellipse, where φ ≥ 0; one
         // that rounding puts just outside gets φ = 0, and so do the padding
         // pixels past the span's end (r ≥ 1 there): they add exactly 0.
-        for (lane_block, values) in out.chunks_exact_mut(SPLAT_LANES).enumerate() {
-            let base = dx + (lane_block * SPLAT_LANES) as f32;
-            let mut add = [0.0f32; SPLAT_LANES];
-            for (k, a) in add.iter_mut().enumerate() {
-                let dxk = base + k as f32;
-                let u = dxk * tx + uy;
-                let v = dxk * nx + vy;
-                let r2 = u * u * inv_h2 + v * v * inv_s2;
-                *a = weight * phi(r2.sqrt()) * (1.0 - v * v * inv_h2); // eq. (3)
-            }
-            for (value, a) in values.iter_mut().zip(add) {
-                *value += a;
-            }
+        let span = SpanTerms {
+            weight,
+            t: (tx, nx),
+            at_x0: (uy, vy),
+            inv: (inv_h2, inv_s2),
+        };
+        let (eights, fours) = out.split_at_mut(padded / 8 * 8);
+        for (block, values) in eights.chunks_exact_mut(8).enumerate() {
+            // Lanes 0–3 and 4–7 are two blocks of SPLAT_LANES: each lane's
+            // offset is taken as (dx + 4·block) + k, as it always was.
+            let (b0, b1) = (
+                dx + (2 * block * SPLAT_LANES) as f32,
+                dx + ((2 * block + 1) * SPLAT_LANES) as f32,
+            );
+            let off = Lanes([b0, b0, b0, b0, b1, b1, b1, b1])
+                + Lanes([0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0]);
+            (Lanes::<8>::load(values) + span.add(off)).store(values);
         }
+        if !fours.is_empty() {
+            let b = dx + ((padded / 8 * 2) * SPLAT_LANES) as f32;
+            let off = Lanes::splat(b) + Lanes([0.0, 1.0, 2.0, 3.0]);
+            (Lanes::<4>::load(fours) + span.add(off)).store(fours);
+        }
+    }
+}
+
+/// What a splat adds along one row of its ellipse.
+struct SpanTerms {
+    weight: f32,
+    /// (t_x, n_x): how u and v grow with x.
+    t: (f32, f32),
+    /// (u, v) at x offset 0 of the row.
+    at_x0: (f32, f32),
+    /// (1/h², 1/s²).
+    inv: (f32, f32),
+}
+
+impl SpanTerms {
+    /// weight · L_i of eq. (3) at the x offsets `dx` (relative to c_i).
+    #[inline(always)]
+    fn add<const N: usize>(&self, dx: Lanes<N>) -> Lanes<N> {
+        let (tx, nx) = (Lanes::splat(self.t.0), Lanes::splat(self.t.1));
+        let u = dx * tx + Lanes::splat(self.at_x0.0);
+        let v = dx * nx + Lanes::splat(self.at_x0.1);
+        let (inv_h2, inv_s2) = (Lanes::splat(self.inv.0), Lanes::splat(self.inv.1));
+        let r2 = u * u * inv_h2 + v * v * inv_s2;
+        let phi = r2.sqrt().map(phi);
+        Lanes::splat(self.weight) * phi * (Lanes::splat(1.0) - v * v * inv_h2) // eq. (3)
     }
 }
 

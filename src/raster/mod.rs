@@ -15,6 +15,7 @@ pub mod debug;
 pub mod extract;
 pub mod fields;
 pub mod fit;
+pub mod fit_block;
 pub mod gradient;
 pub mod guidance;
 pub mod likelihood;
@@ -22,6 +23,7 @@ pub mod link;
 pub mod load;
 pub mod options;
 pub mod ridge;
+pub mod simd;
 pub mod stages;
 pub mod strokes;
 

@@ -1,0 +1,247 @@
+//! The two line fits of [`super::fit::fit_two`] (eqs. (1)–(2)) for
+//! [`LANES`] neighbouring pixels of a row at once: each step over the
+//! kernel's offsets is one vector operation across the pixels, on values
+//! read from contiguous memory (docs/ARCHITECTURE.md, "CPU speed").
+//!
+//! Every pixel's sums are taken in the same order and with the same
+//! operations as [`super::fit::fit_two`]'s, so the fits are the same, bit
+//! for bit (a test below checks it).
+
+use super::fit::{Kernels, Line, LineFit};
+use super::gradient::Gradient;
+use super::simd::{F32x8, Lanes};
+
+/// Pixels fitted at once: eight f32 lanes fill an AVX2 register (two SSE2
+/// registers on the baseline build).
+pub const LANES: usize = 8;
+
+/// The gradient as separate planes (magnitude, direction x, direction y),
+/// with a frame of zero gradient around the image, so that a kernel near
+/// the border reads zero weights instead of testing bounds: a neighbour
+/// outside the image has weight 0 in [`super::fit::fit_two`] too. The
+/// direction is zero wherever the magnitude is (which changes no weight of
+/// eq. (2): the magnitude multiplies it).
+pub struct PaddedGradient {
+    /// Padded row length.
+    stride: usize,
+    /// Frame width on the left and top (and the bottom).
+    pad: usize,
+    mag: Vec<f32>,
+    dir_x: Vec<f32>,
+    dir_y: Vec<f32>,
+}
+
+impl PaddedGradient {
+    /// The planes of `grad`, framed wide enough for `kernels`.
+    pub fn new(grad: &Gradient, kernels: &Kernels) -> PaddedGradient {
+        let pad = kernels.reach_pixels();
+        // The right frame also holds the lanes of a last block that run
+        // past the image's width.
+        let stride = grad.width + 2 * pad + LANES;
+        let rows = grad.height + 2 * pad;
+        let mut mag = vec![0.0f32; stride * rows];
+        let mut dir_x = vec![0.0f32; stride * rows];
+        let mut dir_y = vec![0.0f32; stride * rows];
+        for y in 0..grad.height {
+            let src = y * grad.width;
+            let dst = (y + pad) * stride + pad;
+            for x in 0..grad.width {
+                let (g, d) = (grad.mag[src + x], grad.dir[src + x]);
+                if g != 0.0 {
+                    mag[dst + x] = g;
+                    dir_x[dst + x] = d[0];
+                    dir_y[dst + x] = d[1];
+                }
+            }
+        }
+        PaddedGradient {
+            stride,
+            pad,
+            mag,
+            dir_x,
+            dir_y,
+        }
+    }
+
+    /// The index of image pixel (x, y) in the padded planes.
+    fn index(&self, x: usize, y: usize) -> usize {
+        (y + self.pad) * self.stride + x + self.pad
+    }
+
+    /// The kernel's offsets as index offsets in the padded planes.
+    pub fn offsets(&self, kernels: &Kernels) -> Vec<isize> {
+        kernels
+            .offsets()
+            .map(|[dx, dy]| dy as isize * self.stride as isize + dx as isize)
+            .collect()
+    }
+
+    /// The eight values of `plane` from index `at`.
+    #[inline(always)]
+    fn lanes(plane: &[f32], at: usize) -> F32x8 {
+        F32x8::load(&plane[at..])
+    }
+}
+
+/// Reusable storage for the weights of one block: one lane vector per
+/// offset of the large kernel.
+#[derive(Default)]
+pub struct BlockScratch {
+    weights: Vec<F32x8>,
+}
+
+/// The fits at h_d and h_b of one pixel.
+pub type PixelFits = (Option<LineFit>, Option<LineFit>);
+
+/// Fits the pixels (x0 .. x0 + LANES, y) of `grad` at both kernel sizes;
+/// lanes past the image's right edge, and pixels with no gradient, get no
+/// fits. `offsets` are [`PaddedGradient::offsets`] of `kernels`.
+#[inline(always)]
+pub fn fit_block(
+    grad: &PaddedGradient,
+    kernels: &Kernels,
+    offsets: &[isize],
+    (x0, y): (usize, usize),
+    scratch: &mut BlockScratch,
+) -> [PixelFits; LANES] {
+    let centre = grad.index(x0, y);
+    // u_i, the unit gradient of each pixel: (0, 0) where it has none (and
+    // past the edge), which makes every weight of its kernel zero.
+    let u = (
+        PaddedGradient::lanes(&grad.dir_x, centre),
+        PaddedGradient::lanes(&grad.dir_y, centre),
+    );
+    let n = kernels.len();
+    let ns = kernels.small_count;
+    scratch.weights.resize(n, F32x8::splat(0.0));
+    let weights = &mut scratch.weights[..n];
+    let mut m = [F32x8::splat(0.0); 6];
+    let (ws, wl) = weights.split_at_mut(ns);
+    let (os, ol) = offsets[..n].split_at(ns);
+    let (ts, tl) = kernels.terms[..n].split_at(ns);
+    accumulate(grad, centre, u, (os, ts, ws), &mut m);
+    let small = lines(&m, kernels.small_radius);
+    accumulate(grad, centre, u, (ol, tl, wl), &mut m);
+    let large = lines(&m, kernels.large_radius);
+    let small_dist = distance_sums(&small, &weights[..ns], kernels);
+    let large_dist = distance_sums(&large, weights, kernels);
+    std::array::from_fn(|l| {
+        (
+            small[l].map(|s| s.with_distance_sum(small_dist.0[l], kernels.small_radius)),
+            large[l].map(|s| s.with_distance_sum(large_dist.0[l], kernels.large_radius)),
+        )
+    })
+}
+
+/// Adds to the moments `m` the weighted terms of each offset in `offsets`
+/// (index offsets from `centre`, their moment `terms`), with the weights of
+/// eq. (2) for the unit gradients `u`, and keeps the weights.
+#[inline(always)]
+fn accumulate(
+    grad: &PaddedGradient,
+    centre: usize,
+    (ux, uy): (F32x8, F32x8),
+    (offsets, terms, weights): (&[isize], &[[f32; 6]], &mut [F32x8]),
+    m: &mut [F32x8; 6],
+) {
+    for ((&off, t), wk) in offsets.iter().zip(terms).zip(weights) {
+        let at = centre.wrapping_add_signed(off);
+        let gm = PaddedGradient::lanes(&grad.mag, at);
+        let gx = PaddedGradient::lanes(&grad.dir_x, at);
+        let gy = PaddedGradient::lanes(&grad.dir_y, at);
+        let w = gm * (ux * gx + uy * gy).max_zero(); // eq. (2)
+        *wk = w;
+        for (mq, &tq) in m.iter_mut().zip(t) {
+            *mq = *mq + w * F32x8::splat(tq);
+        }
+    }
+}
+
+/// Each lane's line from its moments.
+#[inline(always)]
+fn lines(m: &[F32x8; 6], radius: f32) -> [Option<Line>; LANES] {
+    std::array::from_fn(|l| Line::of_moments(&std::array::from_fn(|q| m[q].0[l]), radius))
+}
+
+/// Σ w·|n·p − offset| of each lane over the first `weights.len()` offsets,
+/// in the four partial sums (offset k into sum k mod 4, the tail into the
+/// first) that [`super::fit`]'s scalar distance sum uses.
+#[inline(always)]
+fn distance_sums(lines: &[Option<Line>; LANES], weights: &[F32x8], kernels: &Kernels) -> F32x8 {
+    let mut nx = [0.0f32; LANES];
+    let mut ny = [0.0f32; LANES];
+    let mut offset = [0.0f32; LANES];
+    for (l, line) in lines.iter().enumerate() {
+        if let Some(line) = line {
+            [nx[l], ny[l]] = line.normal;
+            offset[l] = line.offset;
+        }
+    }
+    let (nx, ny, offset) = (Lanes(nx), Lanes(ny), Lanes(offset));
+    let term = |w: F32x8, k: usize| {
+        let (dx, dy) = (F32x8::splat(kernels.dx[k]), F32x8::splat(kernels.dy[k]));
+        w * (nx * dx + ny * dy - offset).abs()
+    };
+    let mut acc = [F32x8::splat(0.0); 4];
+    let full = weights.len() / 4 * 4;
+    for (k, w4) in weights[..full].chunks_exact(4).enumerate() {
+        for (q, &w) in w4.iter().enumerate() {
+            acc[q] = acc[q] + term(w, 4 * k + q);
+        }
+    }
+    for (k, &w) in weights.iter().enumerate().skip(full) {
+        acc[0] = acc[0] + term(w, k);
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fit::{fit_two, FitScratch};
+    use super::super::gradient::sobel;
+    use super::*;
+
+    #[test]
+    fn block_fits_equal_single_pixel_fits_bit_for_bit() {
+        // A textured picture with flat patches (no gradient) and a width
+        // that leaves a partial last block.
+        let (w, h) = (77, 29);
+        let lum: Vec<f32> = (0..w * h)
+            .map(|i| {
+                let (x, y) = ((i % w) as f32, (i / w) as f32);
+                if x < 5.0 && y < 6.0 {
+                    0.5
+                } else {
+                    ((x * 0.7).sin() * (y * 0.4).cos()) * 0.5 + 0.5 + 0.01 * x
+                }
+            })
+            .collect();
+        let g = sobel(&lum, w, h);
+        let kernels = Kernels::new(3.0, 7.0, w);
+        let padded = PaddedGradient::new(&g, &kernels);
+        let offsets = padded.offsets(&kernels);
+        let mut scratch = BlockScratch::default();
+        let mut single = FitScratch::default();
+        let mut fitted = 0;
+        for y in 0..h {
+            for x0 in (0..w).step_by(LANES) {
+                let fits = fit_block(&padded, &kernels, &offsets, (x0, y), &mut scratch);
+                for (l, got) in fits.iter().enumerate() {
+                    let x = x0 + l;
+                    if x >= w {
+                        assert_eq!(*got, (None, None));
+                        continue;
+                    }
+                    let want = if g.mag[y * w + x] == 0.0 {
+                        (None, None)
+                    } else {
+                        fit_two(&g, x, y, &kernels, &mut single)
+                    };
+                    assert_eq!(*got, want, "pixel {x},{y}");
+                    fitted += usize::from(want.1.is_some());
+                }
+            }
+        }
+        assert!(fitted > w * h / 2, "{fitted} pixels fitted");
+    }
+}
