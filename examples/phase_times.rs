@@ -60,6 +60,26 @@ fn main() {
         link::sides::side_factors(&r, &colour, opts.small_kernel, None)
     });
     lap("sides", ms);
+    let (ms, surround) = median_ms(repeats, || {
+        link::salience::surround(&r, &f.likelihood, opts.large_kernel)
+    });
+    println!("{:>12}: {ms:7.1} ms (within linking)", "surround");
+    let trace = link::trace::TraceParams {
+        floor: opts.ridge_low,
+        continuation: link::CONTINUATION,
+        bridge: opts.large_kernel,
+    };
+    let (ms, chains) = median_ms(repeats, || {
+        link::trace::trace_chains(&r, &f.likelihood, &trace)
+    });
+    println!("{:>12}: {ms:7.1} ms (within linking)", "tracing");
+    let (ms, _) = median_ms(repeats, || {
+        chains
+            .iter()
+            .map(|c| link::salience::salience(&c.pixels, &f.likelihood, &surround, Some(&sides)))
+            .sum::<f32>()
+    });
+    println!("{:>12}: {ms:7.1} ms (within linking)", "salience");
     let (ms, linked) = median_ms(repeats, || {
         link::link(&r, &f.likelihood, Some(&sides), &stages::link_key(&opts))
     });

@@ -2,6 +2,8 @@
 //! any axis-aligned square read from four entries. Salience's surround and
 //! the side contrast of linking both average squares this way.
 
+use rayon::prelude::*;
+
 /// Summed-area tables of some image planes, for box means in O(1).
 pub struct BoxMeans {
     width: usize,
@@ -14,7 +16,7 @@ impl BoxMeans {
     pub fn new(planes: &[&[f32]], width: usize, height: usize) -> BoxMeans {
         let stride = width + 1;
         let tables = planes
-            .iter()
+            .par_iter()
             .map(|plane| {
                 let mut table = vec![0.0f64; stride * (height + 1)];
                 for y in 0..height {

@@ -11,7 +11,8 @@
 //! point up the channel that changes most along it, so that neighbouring
 //! pixels of one edge agree, as eq. (2) needs.
 
-use super::gradient::{from_vectors, sobel, sobel_vector, Gradient};
+use super::eight_bit;
+use super::gradient::{from_vectors, norm, sobel, sobel_vector, Gradient};
 use super::load::luminance;
 use image::DynamicImage;
 use rayon::prelude::*;
@@ -64,9 +65,17 @@ pub struct Planes {
 impl Planes {
     /// The planes of `image` that `kind` needs.
     pub fn of(image: &DynamicImage, kind: GradientKind) -> Planes {
+        let colour = kind == GradientKind::Colour;
+        if let Some((luminance, lab)) = eight_bit::planes(image, colour) {
+            return Planes {
+                luminance,
+                lab,
+                gradient: kind,
+            };
+        }
         Planes {
             luminance: luminance(image),
-            lab: (kind == GradientKind::Colour).then(|| lab_planes(image)),
+            lab: colour.then(|| lab_planes(image)),
             gradient: kind,
         }
     }
@@ -117,14 +126,20 @@ pub fn lab_planes(image: &DynamicImage) -> [Vec<f32>; 3] {
 
 /// An sRGB colour (encoded, in [0, 1]) in CIELAB (D65 white), divided by 100.
 pub fn srgb_to_lab(rgb: [f32; 3]) -> [f32; 3] {
-    let linear = |c: f32| {
-        if c <= 0.04045 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    };
-    let [r, g, b] = rgb.map(linear);
+    lab_of_linear(rgb.map(srgb_linear))
+}
+
+/// An encoded sRGB value in [0, 1], linearised.
+pub fn srgb_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// A linear sRGB colour in CIELAB (D65 white), divided by 100.
+pub fn lab_of_linear([r, g, b]: [f32; 3]) -> [f32; 3] {
     // sRGB primaries to XYZ, relative to the D65 white.
     let x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047;
     let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
@@ -180,12 +195,12 @@ pub fn tensor_gradient(g: &[[f32; 2]; 3]) -> [f32; 2] {
     }
     // Eigenvector of λ₁: (λ₁ − syy, sxy) or (sxy, λ₁ − sxx), whichever is longer.
     let (a, b) = ([lambda - syy, sxy], [sxy, lambda - sxx]);
-    let v = if a[0].hypot(a[1]) >= b[0].hypot(b[1]) {
+    let v = if norm(a[0], a[1]) >= norm(b[0], b[1]) {
         a
     } else {
         b
     };
-    let len = v[0].hypot(v[1]);
+    let len = norm(v[0], v[1]);
     if len == 0.0 {
         return [0.0, 0.0];
     }

@@ -12,6 +12,7 @@ pub mod cluster;
 pub mod colour;
 pub mod cost;
 pub mod debug;
+pub mod eight_bit;
 pub mod extract;
 pub mod fields;
 pub mod fit;

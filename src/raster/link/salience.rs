@@ -23,6 +23,7 @@
 
 use super::super::box_means::BoxMeans;
 use super::super::ridge::Ridges;
+use rayon::prelude::*;
 
 /// Length, in pixels, at which a stroke's length factor reaches 1 − 1/e: a
 /// short fragment counts for less than a long contour of the same strength,
@@ -57,9 +58,10 @@ pub fn surround(ridges: &Ridges, likelihood: &[f32], large_kernel: f32) -> Vec<f
         .map(|(&l, &ridge)| if ridge { l } else { 0.0 })
         .collect();
     let means = BoxMeans::new(&[&on_ridges], w, h);
-    let mut mean = [0.0f64];
     (0..w * h)
+        .into_par_iter()
         .map(|i| {
+            let mut mean = [0.0f64];
             means.mean((i % w) as f32, (i / w) as f32, r, &mut mean);
             mean[0] as f32
         })

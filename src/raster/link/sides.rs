@@ -15,6 +15,7 @@
 
 use super::super::box_means::BoxMeans;
 use super::super::ridge::Ridges;
+use rayon::prelude::*;
 
 /// Half-size of the square averaged on each side, in units of h_d.
 pub const SIDE_RADIUS: f32 = 2.0;
@@ -57,13 +58,16 @@ pub fn side_factors(
     let means = BoxMeans::new(planes, w, h);
     let r = (SIDE_RADIUS * small_kernel).max(1.0);
     let d = SIDE_GAP * small_kernel + r;
-    let (mut a, mut b, mut c) = (
-        vec![0.0f64; planes.len()],
-        vec![0.0f64; planes.len()],
-        vec![0.0f64; planes.len()],
-    );
+    let scratch = || {
+        (
+            vec![0.0f64; planes.len()],
+            vec![0.0f64; planes.len()],
+            vec![0.0f64; planes.len()],
+        )
+    };
     (0..w * h)
-        .map(|i| {
+        .into_par_iter()
+        .map_init(scratch, |(a, b, c), i| {
             if !ridges.is_ridge[i] {
                 return 0.0;
             }
@@ -74,14 +78,14 @@ pub fn side_factors(
             let (x, y) = ((i % w) as f32, (i / w) as f32);
             // Whole-pixel offsets, so that the two squares are symmetric.
             let (ox, oy) = ((d * nx).round(), (d * ny).round());
-            if !means.mean(x + ox, y + oy, r, &mut a)
-                || !means.mean(x - ox, y - oy, r, &mut b)
-                || !means.mean(x, y, 1.0, &mut c)
+            if !means.mean(x + ox, y + oy, r, a)
+                || !means.mean(x - ox, y - oy, r, b)
+                || !means.mean(x, y, 1.0, c)
             {
                 return 0.0;
             }
-            let edge = distance(&a, &b);
-            let line = distance(&c, &a).min(distance(&c, &b));
+            let edge = distance(a, b);
+            let line = distance(c, a).min(distance(c, b));
             (edge.max(line) as f32 / SIDE_CONTRAST_SCALE).min(SIDE_FACTOR_CAP)
         })
         .collect()

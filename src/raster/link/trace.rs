@@ -25,6 +25,7 @@
 
 use super::super::cluster::{line_pixels, neighbours};
 use super::super::cost::link_cost;
+use super::super::gradient::norm;
 use super::super::ridge::Ridges;
 use super::join::join_ends;
 use super::Chain;
@@ -53,6 +54,16 @@ const RECENT: usize = 8;
 /// How many pixels back the chain's direction is measured over.
 const DIRECTION_SPAN: usize = 4;
 
+/// The length of a step `s` to one of the eight neighbours: 1, or √2 on a
+/// diagonal (what `hypot` gives, without its cost).
+fn step_length(s: [f32; 2]) -> f32 {
+    if s[0] != 0.0 && s[1] != 0.0 {
+        std::f32::consts::SQRT_2
+    } else {
+        1.0
+    }
+}
+
 /// Marks pixels as not yet claimed by a chain.
 const FREE: u32 = u32::MAX;
 
@@ -70,6 +81,7 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
         usable,
         owner: vec![FREE; n],
         params: *params,
+        gap_offsets: gap_offsets(params.bridge),
     };
     let mut chains = Vec::new();
     for seed in seeds {
@@ -89,6 +101,22 @@ struct Tracer<'a> {
     usable: Vec<bool>,
     owner: Vec<u32>,
     params: TraceParams,
+    /// [`gap_offsets`] of the bridge radius.
+    gap_offsets: Vec<(isize, isize, f32)>,
+}
+
+/// The offsets (dx, dy) a gap may be jumped by, with their lengths: farther
+/// than one pixel step (dx² + dy² > 2) and at most `radius`, in scan order.
+fn gap_offsets(radius: f32) -> Vec<(isize, isize, f32)> {
+    let r = radius.floor() as isize;
+    (-r..=r)
+        .flat_map(|dy| (-r..=r).map(move |dx| (dx, dy)))
+        .filter_map(|(dx, dy)| {
+            let dist2 = (dx * dx + dy * dy) as f32;
+            // Gaps of one pixel are steps, not bridges.
+            (dist2 > 2.0 && dist2 <= radius * radius).then(|| (dx, dy, dist2.sqrt()))
+        })
+        .collect()
 }
 
 /// How one direction of a trace ended.
@@ -114,7 +142,7 @@ impl Tracer<'_> {
             }
             let pr = self.pos(r);
             let s = [pr[0] - pq[0], pr[1] - pq[1]];
-            let across = (s[0] * nq[0] + s[1] * nq[1]).abs() / s[0].hypot(s[1]);
+            let across = (s[0] * nq[0] + s[1] * nq[1]).abs() / step_length(s);
             let nr = self.ridges.normal[r];
             if across > 0.9 && (nq[0] * nr[0] + nq[1] * nr[1]).abs() >= LIKE_NORMALS {
                 self.owner[r] = id;
@@ -161,7 +189,7 @@ impl Tracer<'_> {
         let back = path[path.len().saturating_sub(DIRECTION_SPAN + 1)];
         let (a, b) = (self.pos(back), self.pos(last));
         let step = [b[0] - a[0], b[1] - a[1]];
-        let len = step[0].hypot(step[1]);
+        let len = norm(step[0], step[1]);
         let reference = if len > 0.0 {
             [step[0] / len, step[1] / len]
         } else {
@@ -177,7 +205,7 @@ impl Tracer<'_> {
         // Half the pixel steps, half the ridge's own tangent: the steps alone
         // zig-zag on the grid, the tangent alone drifts on a curve.
         let d = [t[0] + reference[0], t[1] + reference[1]];
-        let dl = d[0].hypot(d[1]);
+        let dl = norm(d[0], d[1]);
         if dl > 0.0 {
             [d[0] / dl, d[1] / dl]
         } else {
@@ -227,7 +255,7 @@ impl Tracer<'_> {
             }
             let pq = self.pos(q);
             let s = [pq[0] - pp[0], pq[1] - pp[1]];
-            let len = s[0].hypot(s[1]);
+            let len = step_length(s);
             let along = (s[0] * d[0] + s[1] * d[1]) / len;
             let nq = self.ridges.normal[q];
             if along < STEP_CONE_COS || (np[0] * nq[0] + np[1] * nq[1]).abs() < 0.5 {
@@ -247,7 +275,7 @@ impl Tracer<'_> {
     fn reaches_start(&self, p: usize, start: usize, d: [f32; 2]) -> bool {
         let (a, b) = (self.pos(p), self.pos(start));
         let s = [b[0] - a[0], b[1] - a[1]];
-        let len = s[0].hypot(s[1]);
+        let len = norm(s[0], s[1]);
         len <= 2.0 * std::f32::consts::SQRT_2 && (len == 0.0 || s[0] * d[0] + s[1] * d[1] > 0.0)
     }
 
@@ -266,7 +294,7 @@ impl Tracer<'_> {
             };
             sum = [sum[0] + sign * n[0], sum[1] + sign * n[1]];
         }
-        let len = sum[0].hypot(sum[1]);
+        let len = norm(sum[0], sum[1]);
         if len > 0.0 {
             [sum[0] / len, sum[1] / len]
         } else {
@@ -280,41 +308,70 @@ impl Tracer<'_> {
     /// h_b (§4.2.1). At a T-junction nothing lies beyond the bar, so a stem
     /// stops on it.
     fn bridge(&self, p: usize, np: [f32; 2], d: [f32; 2], stop: f32) -> Option<usize> {
-        let (w, h) = (self.ridges.width, self.ridges.height);
+        let (w, h) = (self.ridges.width as isize, self.ridges.height as isize);
         let radius = self.params.bridge;
-        let r = radius.floor() as isize;
         let pp = self.pos(p);
-        let (px, py) = ((p % w) as isize, (p / w) as isize);
+        let (px, py) = (p as isize % w, p as isize / w);
         let mut best: Option<(f32, usize)> = None;
-        for dy in -r..=r {
-            for dx in -r..=r {
-                let (x, y) = (px + dx, py + dy);
-                if x < 0 || y < 0 || x >= w as isize || y >= h as isize {
-                    continue;
-                }
-                let dist2 = (dx * dx + dy * dy) as f32;
-                // Gaps of one pixel are steps, not bridges.
-                if dist2 <= 2.0 || dist2 > radius * radius {
-                    continue;
-                }
-                let q = y as usize * w + x as usize;
-                if !self.free(q, stop) {
-                    continue;
-                }
-                let dist = dist2.sqrt();
-                if (dx as f32 * d[0] + dy as f32 * d[1]) / dist < BRIDGE_CONE_COS {
-                    continue;
-                }
-                let nq = self.ridges.normal[q];
-                if (np[0] * nq[0] + np[1] * nq[1]).abs() < LIKE_NORMALS {
-                    continue;
-                }
-                let cost = link_cost(pp, np, self.pos(q), nq); // eq. (5)
-                if cost < radius && best.is_none_or(|(c, _)| cost < c) {
-                    best = Some((cost, q));
-                }
+        // The offsets in scan order (rows, then columns), so that of two
+        // equally cheap pixels the same one wins as in a plain scan; the
+        // cone test needs no memory, so it comes before the pixel's own.
+        for &(dx, dy, dist) in &self.gap_offsets {
+            if (dx as f32 * d[0] + dy as f32 * d[1]) / dist < BRIDGE_CONE_COS {
+                continue;
+            }
+            let (x, y) = (px + dx, py + dy);
+            if x < 0 || y < 0 || x >= w || y >= h {
+                continue;
+            }
+            let q = (y * w + x) as usize;
+            if !self.free(q, stop) {
+                continue;
+            }
+            let nq = self.ridges.normal[q];
+            if (np[0] * nq[0] + np[1] * nq[1]).abs() < LIKE_NORMALS {
+                continue;
+            }
+            let cost = link_cost(pp, np, self.pos(q), nq); // eq. (5)
+            if cost < radius && best.is_none_or(|(c, _)| cost < c) {
+                best = Some((cost, q));
             }
         }
         best.map(|(_, q)| q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_lengths_are_what_hypot_gives() {
+        for s in [
+            [1.0f32, 0.0],
+            [0.0, -1.0],
+            [1.0, 1.0],
+            [-1.0, 1.0],
+            [-1.0, -1.0],
+        ] {
+            assert_eq!(
+                step_length(s).to_bits(),
+                s[0].hypot(s[1]).to_bits(),
+                "{s:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn gap_offsets_are_beyond_a_step_and_within_the_radius_in_scan_order() {
+        let offsets = gap_offsets(7.0);
+        assert!(offsets
+            .iter()
+            .all(|&(dx, dy, d)| { (dx * dx + dy * dy) > 2 && d <= 7.0 }));
+        assert!(offsets
+            .windows(2)
+            .all(|w| (w[0].1, w[0].0) < (w[1].1, w[1].0)));
+        // 149 pixels within 7, less the centre and its eight neighbours.
+        assert_eq!(offsets.len(), 149 - 9);
     }
 }

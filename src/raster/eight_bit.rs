@@ -1,0 +1,104 @@
+//! The luminance and CIELAB planes of 8-bit RGB(A) images from lookup
+//! tables: a sample has 256 values, so its [0, 1] value and its sRGB
+//! linearisation are looked up, not computed per pixel. The tables are
+//! made with the very conversions of the general path
+//! ([`super::load::luminance`], [`super::colour::lab_planes`]), so the
+//! planes are the same, bit for bit (a test checks it).
+
+use super::colour::{lab_of_linear, srgb_linear};
+use image::{DynamicImage, Rgba, RgbaImage};
+use rayon::prelude::*;
+use std::sync::OnceLock;
+
+/// What the general path makes of each 8-bit sample: its value in [0, 1]
+/// (as `to_rgba32f` gives it) and that value linearised.
+struct Tables {
+    unit: [f32; 256],
+    linear: [f32; 256],
+}
+
+fn tables() -> &'static Tables {
+    static TABLES: OnceLock<Tables> = OnceLock::new();
+    TABLES.get_or_init(|| {
+        let ramp = RgbaImage::from_fn(256, 1, |x, _| Rgba([x as u8; 4]));
+        let float = DynamicImage::ImageRgba8(ramp).to_rgba32f();
+        let unit: [f32; 256] = std::array::from_fn(|v| float.as_raw()[4 * v]);
+        Tables {
+            unit,
+            linear: unit.map(srgb_linear),
+        }
+    })
+}
+
+/// Luminance and (where `colour`) CIELAB planes of an 8-bit RGB or RGBA
+/// image; `None` for any other pixel format (the caller converts those).
+pub fn planes(image: &DynamicImage, colour: bool) -> Option<(Vec<f32>, Option<[Vec<f32>; 3]>)> {
+    let (raw, channels): (&[u8], usize) = match image {
+        DynamicImage::ImageRgb8(i) => (i.as_raw(), 3),
+        DynamicImage::ImageRgba8(i) => (i.as_raw(), 4),
+        _ => return None,
+    };
+    let t = tables();
+    let pixels: Vec<(f32, [f32; 3])> = raw
+        .par_chunks_exact(channels)
+        .map(|p| {
+            let [r, g, b] = [p[0], p[1], p[2]].map(|v| t.unit[usize::from(v)]);
+            let a = if channels == 4 {
+                t.unit[usize::from(p[3])]
+            } else {
+                1.0
+            };
+            // As in super::load::luminance.
+            let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+            let lum = (y * a + (1.0 - a)).clamp(0.0, 1.0);
+            if !colour {
+                return (lum, [0.0; 3]);
+            }
+            // As in super::colour::lab_planes: over white, then linearised;
+            // an opaque sample is its own value over white.
+            let linear = if a == 1.0 {
+                [p[0], p[1], p[2]].map(|v| t.linear[usize::from(v)])
+            } else {
+                [r, g, b].map(|c| srgb_linear((c * a + (1.0 - a)).clamp(0.0, 1.0)))
+            };
+            (lum, lab_of_linear(linear))
+        })
+        .collect();
+    let luminance = pixels.par_iter().map(|p| p.0).collect();
+    let lab = colour.then(|| {
+        let plane = |k: usize| pixels.par_iter().map(|p| p.1[k]).collect::<Vec<f32>>();
+        [plane(0), plane(1), plane(2)]
+    });
+    Some((luminance, lab))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::colour::lab_planes;
+    use super::super::load::luminance;
+    use super::*;
+    use image::{Rgb, RgbImage};
+
+    #[test]
+    fn the_tables_give_the_planes_of_the_general_path_bit_for_bit() {
+        // Every sample value, on opaque and translucent pixels.
+        let rgb = RgbImage::from_fn(64, 12, |x, y| {
+            let v = (x + 64 * (y % 4)) as u8;
+            Rgb([v, v.wrapping_mul(7), 255 - v])
+        });
+        let rgba = RgbaImage::from_fn(64, 12, |x, y| {
+            let v = (x + 64 * (y % 4)) as u8;
+            Rgba([255 - v, v, v.wrapping_mul(3), if y < 6 { 255 } else { v }])
+        });
+        for image in [DynamicImage::ImageRgb8(rgb), DynamicImage::ImageRgba8(rgba)] {
+            let (lum, lab) = planes(&image, true).expect("an 8-bit image");
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&lum), bits(&luminance(&image)));
+            let want = lab_planes(&image);
+            for (got, want) in lab.expect("colour planes").iter().zip(&want) {
+                assert_eq!(bits(got), bits(want));
+            }
+        }
+        assert!(planes(&DynamicImage::new_luma8(4, 4), true).is_none());
+    }
+}
