@@ -30,9 +30,12 @@ fn tables() -> &'static Tables {
     })
 }
 
+/// A luminance plane, and CIELAB planes where they were asked for.
+pub type LuminanceAndLab = (Vec<f32>, Option<[Vec<f32>; 3]>);
+
 /// Luminance and (where `colour`) CIELAB planes of an 8-bit RGB or RGBA
 /// image; `None` for any other pixel format (the caller converts those).
-pub fn planes(image: &DynamicImage, colour: bool) -> Option<(Vec<f32>, Option<[Vec<f32>; 3]>)> {
+pub fn planes(image: &DynamicImage, colour: bool) -> Option<LuminanceAndLab> {
     let (raw, channels): (&[u8], usize) = match image {
         DynamicImage::ImageRgb8(i) => (i.as_raw(), 3),
         DynamicImage::ImageRgba8(i) => (i.as_raw(), 4),
