@@ -41,17 +41,15 @@ impl BoxMeans {
     /// the image; false (and `out` untouched) when nothing of the square is
     /// inside.
     pub fn mean(&self, x: f32, y: f32, r: f32, out: &mut [f64]) -> bool {
-        let half = r.round();
-        let clip = |v: f32, n: usize| (v.max(0.0) as usize).min(n);
-        let (cx, cy) = (x.round(), y.round());
-        let (x0, x1) = (
-            clip(cx - half, self.width),
-            clip(cx + half + 1.0, self.width),
-        );
-        let (y0, y1) = (
-            clip(cy - half, self.height),
-            clip(cy + half + 1.0, self.height),
-        );
+        let whole = |v: f32| v.round() as isize;
+        self.mean_at(whole(x), whole(y), whole(r), out)
+    }
+
+    /// [`BoxMeans::mean`] about the pixel (x, y), with half-size `half`.
+    pub fn mean_at(&self, x: isize, y: isize, half: isize, out: &mut [f64]) -> bool {
+        let clip = |v: isize, n: usize| v.clamp(0, n as isize) as usize;
+        let (x0, x1) = (clip(x - half, self.width), clip(x + half + 1, self.width));
+        let (y0, y1) = (clip(y - half, self.height), clip(y + half + 1, self.height));
         if x1 <= x0 || y1 <= y0 {
             return false;
         }

@@ -195,22 +195,21 @@ pub fn tensor_gradient(g: &[[f32; 2]; 3]) -> [f32; 2] {
     }
     // Eigenvector of λ₁: (λ₁ − syy, sxy) or (sxy, λ₁ − sxx), whichever is longer.
     let (a, b) = ([lambda - syy, sxy], [sxy, lambda - sxx]);
-    let v = if norm(a[0], a[1]) >= norm(b[0], b[1]) {
-        a
-    } else {
-        b
-    };
-    let len = norm(v[0], v[1]);
+    let (na, nb) = (norm(a[0], a[1]), norm(b[0], b[1]));
+    let (v, len) = if na >= nb { (a, na) } else { (b, nb) };
     if len == 0.0 {
         return [0.0, 0.0];
     }
     let v = [v[0] / len, v[1] / len];
-    let along = |c: &[f32; 2]| c[0] * v[0] + c[1] * v[1];
-    let main = g
-        .iter()
-        .map(along)
-        .max_by(|p, q| p.abs().total_cmp(&q.abs()))
-        .unwrap_or(0.0);
+    // The channel that changes most along v (the last of equals, as
+    // `Iterator::max_by` takes it).
+    let mut main = 0.0f32;
+    for (k, c) in g.iter().enumerate() {
+        let along = c[0] * v[0] + c[1] * v[1];
+        if k == 0 || along.abs() >= main.abs() {
+            main = along;
+        }
+    }
     let m = lambda.sqrt() * if main < 0.0 { -1.0 } else { 1.0 };
     [v[0] * m, v[1] * m]
 }

@@ -2,7 +2,7 @@
 //! kernel K'_i, for accumulation into the global likelihood (eqs. (4), (9)).
 
 use super::fit::LineFit;
-use super::simd::Lanes;
+use super::simd::{max_zero, Lanes};
 
 /// The uniform cubic B-spline basis function, support [−2, 2], peak 2/3.
 pub fn cubic_bspline(t: f32) -> f32 {
@@ -25,8 +25,8 @@ pub fn cubic_bspline(t: f32) -> f32 {
 #[inline(always)]
 pub fn phi(r: f32) -> f32 {
     let t = 2.0 * r;
-    let a = (2.0 - t).max(0.0);
-    let b = (1.0 - t).max(0.0);
+    let a = max_zero(2.0 - t);
+    let b = max_zero(1.0 - t);
     0.25 * (a * a * a - 4.0 * b * b * b)
 }
 
@@ -99,53 +99,125 @@ pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32,
     let c_per_dy2 = ty * ty * inv_h2 + ny * ny * inv_s2;
     let inv_a = 1.0 / a;
     let last_x = acc.width as i32 - 1;
-    for y in y0..=y1 {
-        let dy = y as f32 - cy;
-        let b = b_per_dy * dy;
-        let c = c_per_dy2 * dy * dy;
-        let disc = b * b - a * (c - 1.0);
-        if disc <= 0.0 {
-            continue;
-        }
-        let root = disc.sqrt();
-        let x0 = ceil_i32(cx + (-b - root) * inv_a).max(0);
-        let x1 = floor_i32(cx + (-b + root) * inv_a).min(last_x);
-        if x0 > x1 {
-            continue;
-        }
-        let row = (y - acc.y0) as usize * acc.stride;
-        let len = (x1 - x0 + 1) as usize;
-        let padded = len.div_ceil(SPLAT_LANES) * SPLAT_LANES;
-        let start = row + x0 as usize;
-        let out = &mut acc.values[start..start + padded];
-        let (uy, vy) = (dy * ty, dy * ny);
-        let dx = x0 as f32 - cx;
-        // Every pixel of the span lies inside the ellipse, where φ ≥ 0; one
-        // that rounding puts just outside gets φ = 0, and so do the padding
-        // pixels past the span's end (r ≥ 1 there): they add exactly 0.
-        let span = SpanTerms {
-            weight,
-            t: (tx, nx),
-            at_x0: (uy, vy),
-            inv: (inv_h2, inv_s2),
-        };
-        let (eights, fours) = out.split_at_mut(padded / 8 * 8);
-        for (block, values) in eights.chunks_exact_mut(8).enumerate() {
-            // Lanes 0–3 and 4–7 are two blocks of SPLAT_LANES: each lane's
-            // offset is taken as (dx + 4·block) + k, as it always was.
-            let (b0, b1) = (
-                dx + (2 * block * SPLAT_LANES) as f32,
-                dx + ((2 * block + 1) * SPLAT_LANES) as f32,
+    let mut y = y0;
+    while y <= y1 {
+        // The spans of eight rows at once: the square roots and roundings,
+        // which would otherwise stand in each row's way, as vector work.
+        let spans = RowSpans::of(y, cx, cy, (a, b_per_dy, c_per_dy2, inv_a));
+        let rows = (y1 - y + 1).min(8) as usize;
+        for k in 0..rows {
+            let y = y + k as i32;
+            if spans.disc[k] <= 0.0 {
+                continue;
+            }
+            let x0 = spans.x0[k].max(0);
+            let x1 = spans.x1[k].min(last_x);
+            if x0 > x1 {
+                continue;
+            }
+            let dy = spans.dy[k];
+            row_splat(
+                acc,
+                (y, dy),
+                (x0, x1),
+                cx,
+                (tx, ty, nx, ny),
+                (inv_h2, inv_s2),
+                weight,
             );
-            let off = Lanes([b0, b0, b0, b0, b1, b1, b1, b1])
-                + Lanes([0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0]);
-            (Lanes::<8>::load(values) + span.add(off)).store(values);
         }
-        if !fours.is_empty() {
-            let b = dx + ((padded / 8 * 2) * SPLAT_LANES) as f32;
-            let off = Lanes::splat(b) + Lanes([0.0, 1.0, 2.0, 3.0]);
-            (Lanes::<4>::load(fours) + span.add(off)).store(fours);
+        y += 8;
+    }
+}
+
+/// For eight rows from `y`: dy = y − c_y, the discriminant of the row's
+/// r² = 1 crossing, and the first and last pixel inside the ellipse.
+struct RowSpans {
+    dy: [f32; 8],
+    disc: [f32; 8],
+    x0: [i32; 8],
+    x1: [i32; 8],
+}
+
+impl RowSpans {
+    #[inline(always)]
+    fn of(
+        y: i32,
+        cx: f32,
+        cy: f32,
+        (a, b_per_dy, c_per_dy2, inv_a): (f32, f32, f32, f32),
+    ) -> RowSpans {
+        let mut dy = [0.0f32; 8];
+        for (k, d) in dy.iter_mut().enumerate() {
+            *d = (y + k as i32) as f32 - cy;
         }
+        let dyl = Lanes(dy);
+        let b = Lanes::splat(b_per_dy) * dyl;
+        let c = Lanes::splat(c_per_dy2) * dyl * dyl;
+        let disc = b * b - Lanes::splat(a) * (c - Lanes::splat(1.0));
+        // NaN where disc < 0: those rows are skipped.
+        let root = disc.sqrt();
+        let neg_b = b.map(|v| -v);
+        let lo = Lanes::splat(cx) + (neg_b - root) * Lanes::splat(inv_a);
+        let hi = Lanes::splat(cx) + (neg_b + root) * Lanes::splat(inv_a);
+        let mut x0 = [0i32; 8];
+        let mut x1 = [0i32; 8];
+        for k in 0..8 {
+            x0[k] = ceil_i32(lo.0[k]);
+            x1[k] = floor_i32(hi.0[k]);
+        }
+        RowSpans {
+            dy,
+            disc: disc.0,
+            x0,
+            x1,
+        }
+    }
+}
+
+/// Adds the splat's values to the pixels x0 ..= x1 of row y (dy = y − c_y).
+#[inline(always)]
+fn row_splat(
+    acc: &mut Accumulator,
+    (y, dy): (i32, f32),
+    (x0, x1): (i32, i32),
+    cx: f32,
+    (tx, ty, nx, ny): (f32, f32, f32, f32),
+    (inv_h2, inv_s2): (f32, f32),
+    weight: f32,
+) {
+    let row = (y - acc.y0) as usize * acc.stride;
+    let len = (x1 - x0 + 1) as usize;
+    let padded = len.div_ceil(SPLAT_LANES) * SPLAT_LANES;
+    let start = row + x0 as usize;
+    let out = &mut acc.values[start..start + padded];
+    let (uy, vy) = (dy * ty, dy * ny);
+    let dx = x0 as f32 - cx;
+    // Every pixel of the span lies inside the ellipse, where φ ≥ 0; one
+    // that rounding puts just outside gets φ = 0, and so do the padding
+    // pixels past the span's end (r ≥ 1 there): they add exactly 0.
+    let span = SpanTerms {
+        weight,
+        t: (tx, nx),
+        at_x0: (uy, vy),
+        inv: (inv_h2, inv_s2),
+    };
+    let (eights, fours) = out.split_at_mut(padded / 8 * 8);
+    for (block, values) in eights.chunks_exact_mut(8).enumerate() {
+        // Lanes 0–3 and 4–7 are two blocks of SPLAT_LANES: each lane's
+        // offset is taken as (dx + 4·block) + k, as it always was.
+        let (b0, b1) = (
+            dx + (2 * block * SPLAT_LANES) as f32,
+            dx + ((2 * block + 1) * SPLAT_LANES) as f32,
+        );
+        let off = Lanes([b0, b0, b0, b0, b1, b1, b1, b1])
+            + Lanes([0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0]);
+        (Lanes::<8>::load(values) + span.add(off)).store(values);
+    }
+    if !fours.is_empty() {
+        let b = dx + ((padded / 8 * 2) * SPLAT_LANES) as f32;
+        let off = Lanes::splat(b) + Lanes([0.0, 1.0, 2.0, 3.0]);
+        (Lanes::<4>::load(fours) + span.add(off)).store(fours);
     }
 }
 

@@ -92,6 +92,18 @@ fn with_avx2<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
+/// max(v, 0) as one compare-and-select, which is a single `maxps`: 0 for
+/// NaN (as `f32::max(NaN, 0.0)` gives) and +0 for −0 (where `f32::max` may
+/// give either zero; no sum below can tell them apart).
+#[inline(always)]
+pub fn max_zero(v: f32) -> f32 {
+    if v > 0.0 {
+        v
+    } else {
+        0.0
+    }
+}
+
 /// N f32 lanes, with the few lane-wise operations the per-pixel loops
 /// need. Each is a plain loop over the lanes, which the compiler turns into
 /// vector instructions (one AVX2 instruction for eight lanes, two SSE2 ones
@@ -132,10 +144,10 @@ impl<const N: usize> Lanes<N> {
         Lanes(r)
     }
 
-    /// max(lane, 0), as `f32::max`.
+    /// max(lane, 0), as [`max_zero`].
     #[inline(always)]
     pub fn max_zero(self) -> Lanes<N> {
-        self.map(|v| v.max(0.0))
+        self.map(max_zero)
     }
 
     /// |lane|.

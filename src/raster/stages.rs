@@ -131,8 +131,11 @@ pub fn link(
         Some(lab) => lab.iter().map(Vec::as_slice).collect(),
         None => vec![planes.luminance.as_slice()],
     };
-    let sides = link::sides::side_factors(ridges, &colour, opts.small_kernel, guided);
-    link::link(ridges, &fields.likelihood, Some(&sides), &link_key(opts))
+    let sides = || {
+        let factors = link::sides::side_factors(ridges, &colour, opts.small_kernel, guided);
+        Some(std::borrow::Cow::Owned(factors))
+    };
+    link::link_with(ridges, &fields.likelihood, sides, &link_key(opts))
 }
 
 /// The salience cut of contour linking: the paths of `linked` with

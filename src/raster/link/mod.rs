@@ -20,6 +20,7 @@ use super::extract::{main_path, PixelPath, Scratch};
 use super::ridge::Ridges;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use trace::{trace_chains, TraceParams};
 
 /// What a traced chain is made of: [`trace`] makes chains, [`join`] joins
@@ -102,16 +103,45 @@ pub fn link(
     sides: Option<&[f32]>,
     params: &LinkParams,
 ) -> Linked {
-    let surround = salience::surround(ridges, likelihood, params.bridge);
+    link_with(ridges, likelihood, || sides.map(Cow::Borrowed), params)
+}
+
+/// [`link`], with the side factors made by `sides` while the ridges are
+/// traced: tracing is sequential (each chain claims pixels the next may
+/// not take, in an order fixed for determinism), so the side factors and
+/// the surround are computed on the other core meanwhile.
+pub fn link_with<'a>(
+    ridges: &Ridges,
+    likelihood: &[f32],
+    sides: impl FnOnce() -> Option<Cow<'a, [f32]>> + Send,
+    params: &LinkParams,
+) -> Linked {
+    let ((surround, sides), traced) = rayon::join(
+        || {
+            rayon::join(
+                || salience::surround(ridges, likelihood, params.bridge),
+                sides,
+            )
+        },
+        || match params.linking {
+            Linking::Contour => {
+                let trace = TraceParams {
+                    floor: params.low,
+                    continuation: CONTINUATION,
+                    bridge: params.bridge,
+                };
+                Traced::Chains(trace_chains(ridges, likelihood, &trace))
+            }
+            Linking::Paper => {
+                Traced::Clusters(cluster_ridges(ridges, likelihood, &params.cluster_params()))
+            }
+        },
+    );
+    let sides = sides.as_deref();
     let salience_of = |p: &PixelPath| salience::salience(&p.pixels, likelihood, &surround, sides);
-    match params.linking {
-        Linking::Contour => {
-            let trace = TraceParams {
-                floor: params.low,
-                continuation: CONTINUATION,
-                bridge: params.bridge,
-            };
-            let (paths, salience) = trace_chains(ridges, likelihood, &trace)
+    match traced {
+        Traced::Chains(chains) => {
+            let (paths, salience) = chains
                 .into_iter()
                 .map(|c| {
                     let p = PixelPath {
@@ -129,8 +159,7 @@ pub fn link(
                 salience,
             }
         }
-        Linking::Paper => {
-            let clusters = cluster_ridges(ridges, likelihood, &params.cluster_params());
+        Traced::Clusters(clusters) => {
             let paths = paper_paths(&clusters, ridges);
             let salience = paths.iter().map(salience_of).collect();
             Linked {
@@ -140,6 +169,12 @@ pub fn link(
             }
         }
     }
+}
+
+/// What the sequential part of linking gives.
+enum Traced {
+    Chains(Vec<Chain>),
+    Clusters(Vec<Cluster>),
 }
 
 impl LinkParams {

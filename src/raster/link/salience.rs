@@ -62,7 +62,7 @@ pub fn surround(ridges: &Ridges, likelihood: &[f32], large_kernel: f32) -> Vec<f
         .into_par_iter()
         .map(|i| {
             let mut mean = [0.0f64];
-            means.mean((i % w) as f32, (i / w) as f32, r, &mut mean);
+            means.mean_at((i % w) as isize, (i / w) as isize, r as isize, &mut mean);
             mean[0] as f32
         })
         .collect()
