@@ -42,36 +42,49 @@ pub fn planes(image: &DynamicImage, colour: bool) -> Option<LuminanceAndLab> {
         _ => return None,
     };
     let t = tables();
-    let pixels: Vec<(f32, [f32; 3])> = raw
-        .par_chunks_exact(channels)
-        .map(|p| {
-            let [r, g, b] = [p[0], p[1], p[2]].map(|v| t.unit[usize::from(v)]);
-            let a = if channels == 4 {
-                t.unit[usize::from(p[3])]
-            } else {
-                1.0
-            };
-            // As in super::load::luminance.
-            let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
-            let lum = (y * a + (1.0 - a)).clamp(0.0, 1.0);
-            if !colour {
-                return (lum, [0.0; 3]);
-            }
-            // As in super::colour::lab_planes: over white, then linearised;
-            // an opaque sample is its own value over white.
-            let linear = if a == 1.0 {
-                [p[0], p[1], p[2]].map(|v| t.linear[usize::from(v)])
-            } else {
-                [r, g, b].map(|c| srgb_linear((c * a + (1.0 - a)).clamp(0.0, 1.0)))
-            };
-            (lum, lab_of_linear(linear))
-        })
-        .collect();
-    let luminance = pixels.par_iter().map(|p| p.0).collect();
-    let lab = colour.then(|| {
-        let plane = |k: usize| pixels.par_iter().map(|p| p.1[k]).collect::<Vec<f32>>();
-        [plane(0), plane(1), plane(2)]
-    });
+    let n = raw.len() / channels;
+    let mut luminance = vec![0.0f32; n];
+    let mut lab = colour.then(|| [vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]]);
+    // Luminance and (where `with_lab`) the linear colour of one pixel.
+    let pixel = |p: &[u8], with_lab: bool| {
+        let [r, g, b] = [p[0], p[1], p[2]].map(|v| t.unit[usize::from(v)]);
+        let a = if channels == 4 {
+            t.unit[usize::from(p[3])]
+        } else {
+            1.0
+        };
+        // As in super::load::luminance.
+        let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+        let lum = (y * a + (1.0 - a)).clamp(0.0, 1.0);
+        // As in super::colour::lab_planes: over white, then linearised; an
+        // opaque sample is its own value over white.
+        let linear = if !with_lab {
+            [0.0; 3]
+        } else if a == 1.0 {
+            [p[0], p[1], p[2]].map(|v| t.linear[usize::from(v)])
+        } else {
+            [r, g, b].map(|c| srgb_linear((c * a + (1.0 - a)).clamp(0.0, 1.0)))
+        };
+        (lum, linear)
+    };
+    let rows = raw.par_chunks_exact(channels);
+    match &mut lab {
+        None => luminance
+            .par_iter_mut()
+            .zip(rows)
+            .for_each(|(l, p)| *l = pixel(p, false).0),
+        Some([pl, pa, pb]) => luminance
+            .par_iter_mut()
+            .zip(pl.par_iter_mut())
+            .zip(pa.par_iter_mut())
+            .zip(pb.par_iter_mut())
+            .zip(rows)
+            .for_each(|((((l, ll), la), lb), p)| {
+                let (lum, linear) = pixel(p, true);
+                *l = lum;
+                [*ll, *la, *lb] = lab_of_linear(linear);
+            }),
+    }
     Some((luminance, lab))
 }
 

@@ -140,13 +140,13 @@ pub fn compute_bands_on(
 ) -> Vec<Band> {
     let (w, h) = (grad.width, grad.height);
     let kernels = Kernels::new(params.small_kernel, params.large_kernel, w);
-    let padded = PaddedGradient::new(grad, &kernels);
-    let offsets = padded.offsets(&kernels);
+    // The index offsets depend only on the padded row length, the same for
+    // every band.
+    let offsets = PaddedGradient::new(grad, &kernels, 0..0).offsets(&kernels);
     let bands: Vec<usize> = (0..h.div_ceil(BAND_ROWS)).collect();
     let setup = BandSetup {
         grad,
         radii: (params.small_kernel, params.large_kernel),
-        padded: &padded,
         kernels: &kernels,
         offsets: &offsets,
     };
@@ -172,7 +172,6 @@ struct BandSetup<'a> {
     grad: &'a Gradient,
     /// h_d and h_b.
     radii: (f32, f32),
-    padded: &'a PaddedGradient,
     kernels: &'a Kernels,
     offsets: &'a [isize],
 }
@@ -184,7 +183,6 @@ fn compute_band(setup: &BandSetup, band: usize) -> Band {
     let BandSetup {
         grad,
         radii: (hd, hb),
-        padded,
         kernels,
         offsets,
     } = *setup;
@@ -201,6 +199,7 @@ fn compute_band(setup: &BandSetup, band: usize) -> Band {
     let mut e_small = vec![NO_LINE_ERROR; (by1 - by0) * w];
     let mut e_large = vec![NO_LINE_ERROR; (by1 - by0) * w];
     let mut scratch = BlockScratch::default();
+    let padded = &PaddedGradient::new(grad, kernels, by0..by1);
     let mut accum = Accumulator {
         values: &mut acc,
         width: w,

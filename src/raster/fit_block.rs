@@ -15,36 +15,43 @@ use super::simd::{F32x8, Lanes};
 /// registers on the baseline build).
 pub const LANES: usize = 8;
 
-/// The gradient as separate planes (magnitude, direction x, direction y),
-/// with a frame of zero gradient around the image, so that a kernel near
-/// the border reads zero weights instead of testing bounds: a neighbour
-/// outside the image has weight 0 in [`super::fit::fit_two`] too. The
-/// direction is zero wherever the magnitude is (which changes no weight of
-/// eq. (2): the magnitude multiplies it).
+/// The gradient of some rows of the image as separate planes (magnitude,
+/// direction x, direction y), with a frame of zero gradient around them,
+/// so that a kernel near the border reads zero weights instead of testing
+/// bounds: a neighbour outside the image has weight 0 in
+/// [`super::fit::fit_two`] too. The direction is zero wherever the
+/// magnitude is (which changes no weight of eq. (2): the magnitude
+/// multiplies it). One band of the fields makes its own, so that the planes
+/// never exist for the whole image at once.
 pub struct PaddedGradient {
     /// Padded row length.
     stride: usize,
-    /// Frame width on the left and top (and the bottom).
+    /// Frame width on the left, and the rows kept above the first row.
     pad: usize,
+    /// The first image row fitted from these planes.
+    first_row: usize,
     mag: Vec<f32>,
     dir_x: Vec<f32>,
     dir_y: Vec<f32>,
 }
 
 impl PaddedGradient {
-    /// The planes of `grad`, framed wide enough for `kernels`.
-    pub fn new(grad: &Gradient, kernels: &Kernels) -> PaddedGradient {
+    /// The planes of `grad` that the fits of rows `rows` read, framed wide
+    /// enough for `kernels`.
+    pub fn new(grad: &Gradient, kernels: &Kernels, rows: std::ops::Range<usize>) -> PaddedGradient {
         let pad = kernels.reach_pixels();
         // The right frame also holds the lanes of a last block that run
         // past the image's width.
         let stride = grad.width + 2 * pad + LANES;
-        let rows = grad.height + 2 * pad;
-        let mut mag = vec![0.0f32; stride * rows];
-        let mut dir_x = vec![0.0f32; stride * rows];
-        let mut dir_y = vec![0.0f32; stride * rows];
-        for y in 0..grad.height {
+        let count = rows.len() + 2 * pad;
+        let mut mag = vec![0.0f32; stride * count];
+        let mut dir_x = vec![0.0f32; stride * count];
+        let mut dir_y = vec![0.0f32; stride * count];
+        let first = rows.start.saturating_sub(pad);
+        let last = (rows.end + pad).min(grad.height);
+        for y in first..last {
             let src = y * grad.width;
-            let dst = (y + pad) * stride + pad;
+            let dst = (y + pad - rows.start) * stride + pad;
             for x in 0..grad.width {
                 let (g, d) = (grad.mag[src + x], grad.dir[src + x]);
                 if g != 0.0 {
@@ -57,6 +64,7 @@ impl PaddedGradient {
         PaddedGradient {
             stride,
             pad,
+            first_row: rows.start,
             mag,
             dir_x,
             dir_y,
@@ -65,7 +73,7 @@ impl PaddedGradient {
 
     /// The index of image pixel (x, y) in the padded planes.
     fn index(&self, x: usize, y: usize) -> usize {
-        (y + self.pad) * self.stride + x + self.pad
+        (y + self.pad - self.first_row) * self.stride + x + self.pad
     }
 
     /// The kernel's offsets as index offsets in the padded planes.
@@ -218,14 +226,19 @@ mod tests {
             .collect();
         let g = sobel(&lum, w, h);
         let kernels = Kernels::new(3.0, 7.0, w);
-        let padded = PaddedGradient::new(&g, &kernels);
-        let offsets = padded.offsets(&kernels);
+        // Two bands of planes, as the fields make them.
+        let bands = [
+            PaddedGradient::new(&g, &kernels, 0..h / 2),
+            PaddedGradient::new(&g, &kernels, h / 2..h),
+        ];
+        let offsets = bands[0].offsets(&kernels);
         let mut scratch = BlockScratch::default();
         let mut single = FitScratch::default();
         let mut fitted = 0;
         for y in 0..h {
             for x0 in (0..w).step_by(LANES) {
-                let fits = fit_block(&padded, &kernels, &offsets, (x0, y), &mut scratch);
+                let padded = &bands[usize::from(y >= h / 2)];
+                let fits = fit_block(padded, &kernels, &offsets, (x0, y), &mut scratch);
                 for (l, got) in fits.iter().enumerate() {
                     let x = x0 + l;
                     if x >= w {

@@ -116,13 +116,9 @@ pub fn link_with<'a>(
     sides: impl FnOnce() -> Option<Cow<'a, [f32]>> + Send,
     params: &LinkParams,
 ) -> Linked {
-    let ((surround, sides), traced) = rayon::join(
-        || {
-            rayon::join(
-                || salience::surround(ridges, likelihood, params.bridge),
-                sides,
-            )
-        },
+    // The tracing goes first, so that it starts on this thread at once;
+    // the other worker takes the surround and the side factors.
+    let (traced, (surround, sides)) = rayon::join(
         || match params.linking {
             Linking::Contour => {
                 let trace = TraceParams {
@@ -135,6 +131,10 @@ pub fn link_with<'a>(
             Linking::Paper => {
                 Traced::Clusters(cluster_ridges(ridges, likelihood, &params.cluster_params()))
             }
+        },
+        || {
+            let surround = salience::surround(ridges, likelihood, params.bridge);
+            (surround, sides())
         },
     );
     let sides = sides.as_deref();

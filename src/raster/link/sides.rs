@@ -34,12 +34,13 @@ pub const SIDE_CONTRAST_SCALE: f32 = 0.15;
 /// twice its likelihood-based salience.
 pub const SIDE_FACTOR_CAP: f32 = 2.0;
 
-fn distance(u: &[f64], v: &[f64]) -> f64 {
-    u.iter()
-        .zip(v)
-        .map(|(p, q)| (p - q) * (p - q))
-        .sum::<f64>()
-        .sqrt()
+/// The three squared distances a ridge pixel's contrast is made of, summed
+/// over the planes one plane at a time: |A − B|², |C − A|², |C − B|².
+#[derive(Clone, Copy, Default)]
+struct Squares {
+    edge: f64,
+    line_a: f64,
+    line_b: f64,
 }
 
 /// The side factor of every ridge pixel (0 elsewhere): its contrast (see
@@ -47,7 +48,8 @@ fn distance(u: &[f64], v: &[f64]) -> f64 {
 /// `planes` are the image's colour planes (CIELAB / 100, or luminance);
 /// where `guided` (the guidance weight w_i of eq. (12)) is positive the
 /// factor is the cap, so that a line the user asked for is never judged
-/// texture.
+/// texture. The planes' summed-area tables are made one at a time, so that
+/// only one exists at once (8 bytes a pixel).
 pub fn side_factors(
     ridges: &Ridges,
     planes: &[&[f32]],
@@ -55,40 +57,65 @@ pub fn side_factors(
     guided: Option<&[f32]>,
 ) -> Vec<f32> {
     let (w, h) = (ridges.width, ridges.height);
-    let means = BoxMeans::new(planes, w, h);
     let r = (SIDE_RADIUS * small_kernel).max(1.0);
     let d = SIDE_GAP * small_kernel + r;
-    let scratch = || {
-        (
-            vec![0.0f64; planes.len()],
-            vec![0.0f64; planes.len()],
-            vec![0.0f64; planes.len()],
-        )
-    };
-    (0..w * h)
+    // The ridge pixels whose contrast is measured, with the centres of
+    // their two side squares (whole-pixel offsets, so that the squares are
+    // symmetric).
+    let measured: Vec<(usize, [f32; 2])> = (0..w * h)
         .into_par_iter()
-        .map_init(scratch, |(a, b, c), i| {
-            if !ridges.is_ridge[i] {
-                return 0.0;
-            }
-            if guided.is_some_and(|g| g[i] > 0.0) {
-                return SIDE_FACTOR_CAP;
-            }
+        .filter(|&i| ridges.is_ridge[i] && !guided.is_some_and(|g| g[i] > 0.0))
+        .map(|i| {
             let [nx, ny] = ridges.normal[i];
-            let (x, y) = ((i % w) as f32, (i / w) as f32);
-            // Whole-pixel offsets, so that the two squares are symmetric.
-            let (ox, oy) = ((d * nx).round(), (d * ny).round());
-            if !means.mean(x + ox, y + oy, r, a)
-                || !means.mean(x - ox, y - oy, r, b)
-                || !means.mean(x, y, 1.0, c)
-            {
-                return 0.0;
-            }
-            let edge = distance(a, b);
-            let line = distance(c, a).min(distance(c, b));
-            (edge.max(line) as f32 / SIDE_CONTRAST_SCALE).min(SIDE_FACTOR_CAP)
+            (i, [(d * nx).round(), (d * ny).round()])
         })
-        .collect()
+        .collect();
+    let mut squares = vec![Some(Squares::default()); measured.len()];
+    for plane in planes {
+        let means = BoxMeans::new(&[plane], w, h);
+        squares
+            .par_iter_mut()
+            .zip(&measured)
+            .for_each(|(sq, &(i, [ox, oy]))| {
+                let Some(s) = sq else {
+                    return;
+                };
+                let (x, y) = ((i % w) as f32, (i / w) as f32);
+                let (mut a, mut b, mut c) = ([0.0f64], [0.0f64], [0.0f64]);
+                if !means.mean(x + ox, y + oy, r, &mut a)
+                    || !means.mean(x - ox, y - oy, r, &mut b)
+                    || !means.mean(x, y, 1.0, &mut c)
+                {
+                    *sq = None;
+                    return;
+                }
+                let (a, b, c) = (a[0], b[0], c[0]);
+                s.edge += (a - b) * (a - b);
+                s.line_a += (c - a) * (c - a);
+                s.line_b += (c - b) * (c - b);
+            });
+    }
+    let mut factors: Vec<f32> = (0..w * h)
+        .into_par_iter()
+        .map(|i| {
+            if ridges.is_ridge[i] {
+                SIDE_FACTOR_CAP // guided; the measured ones are set below
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    for (&(i, _), sq) in measured.iter().zip(&squares) {
+        factors[i] = match sq {
+            None => 0.0,
+            Some(s) => {
+                let edge = s.edge.sqrt();
+                let line = s.line_a.sqrt().min(s.line_b.sqrt());
+                (edge.max(line) as f32 / SIDE_CONTRAST_SCALE).min(SIDE_FACTOR_CAP)
+            }
+        };
+    }
+    factors
 }
 
 #[cfg(test)]

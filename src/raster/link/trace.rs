@@ -75,13 +75,24 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
         .collect();
     let mut seeds: Vec<usize> = (0..n).filter(|&i| usable[i]).collect();
     seeds.sort_by(|&a, &b| likelihood[b].total_cmp(&likelihood[a]).then(a.cmp(&b)));
+    let open = (0..n)
+        .map(|i| {
+            if usable[i] {
+                likelihood[i]
+            } else {
+                f32::NEG_INFINITY
+            }
+        })
+        .collect();
     let mut tracer = Tracer {
         ridges,
         likelihood,
         usable,
+        open,
         owner: vec![FREE; n],
         params: *params,
-        gap_offsets: gap_offsets(params.bridge),
+        gap_offsets: GapOffsets::new(params.bridge),
+        ahead: Vec::new(),
     };
     let mut chains = Vec::new();
     for seed in seeds {
@@ -100,23 +111,47 @@ struct Tracer<'a> {
     likelihood: &'a [f32],
     usable: Vec<bool>,
     owner: Vec<u32>,
+    /// L where a pixel is usable and unclaimed, else −∞: [`Tracer::free`]
+    /// in one read.
+    open: Vec<f32>,
     params: TraceParams,
-    /// [`gap_offsets`] of the bridge radius.
-    gap_offsets: Vec<(isize, isize, f32)>,
+    /// [`GapOffsets`] of the bridge radius.
+    gap_offsets: GapOffsets,
+    /// Scratch of [`Tracer::bridge`]: which offsets lie in the cone ahead.
+    ahead: Vec<bool>,
 }
 
 /// The offsets (dx, dy) a gap may be jumped by, with their lengths: farther
-/// than one pixel step (dx² + dy² > 2) and at most `radius`, in scan order.
-fn gap_offsets(radius: f32) -> Vec<(isize, isize, f32)> {
-    let r = radius.floor() as isize;
-    (-r..=r)
-        .flat_map(|dy| (-r..=r).map(move |dx| (dx, dy)))
-        .filter_map(|(dx, dy)| {
-            let dist2 = (dx * dx + dy * dy) as f32;
-            // Gaps of one pixel are steps, not bridges.
-            (dist2 > 2.0 && dist2 <= radius * radius).then(|| (dx, dy, dist2.sqrt()))
-        })
-        .collect()
+/// than one pixel step (dx² + dy² > 2) and at most the radius, in scan
+/// order (rows, then columns).
+struct GapOffsets {
+    steps: Vec<(isize, isize)>,
+    dx: Vec<f32>,
+    dy: Vec<f32>,
+    dist: Vec<f32>,
+}
+
+impl GapOffsets {
+    fn new(radius: f32) -> GapOffsets {
+        let r = radius.floor() as isize;
+        let steps: Vec<(isize, isize)> = (-r..=r)
+            .flat_map(|dy| (-r..=r).map(move |dx| (dx, dy)))
+            .filter(|&(dx, dy)| {
+                let dist2 = (dx * dx + dy * dy) as f32;
+                // Gaps of one pixel are steps, not bridges.
+                dist2 > 2.0 && dist2 <= radius * radius
+            })
+            .collect();
+        GapOffsets {
+            dx: steps.iter().map(|s| s.0 as f32).collect(),
+            dy: steps.iter().map(|s| s.1 as f32).collect(),
+            dist: steps
+                .iter()
+                .map(|s| ((s.0 * s.0 + s.1 * s.1) as f32).sqrt())
+                .collect(),
+            steps,
+        }
+    }
 }
 
 /// How one direction of a trace ended.
@@ -134,6 +169,7 @@ impl Tracer<'_> {
     /// traced as a parallel double of the line.
     fn claim(&mut self, q: usize, id: u32) {
         self.owner[q] = id;
+        self.open[q] = f32::NEG_INFINITY;
         let nq = self.ridges.normal[q];
         let pq = self.pos(q);
         for r in neighbours(q, self.ridges.width, self.ridges.height) {
@@ -146,6 +182,7 @@ impl Tracer<'_> {
             let nr = self.ridges.normal[r];
             if across > 0.9 && (nq[0] * nr[0] + nq[1] * nr[1]).abs() >= LIKE_NORMALS {
                 self.owner[r] = id;
+                self.open[r] = f32::NEG_INFINITY;
             }
         }
     }
@@ -179,7 +216,7 @@ impl Tracer<'_> {
 
     /// Whether pixel `i` may join a chain stopping below `stop`.
     fn free(&self, i: usize, stop: f32) -> bool {
-        self.usable[i] && self.owner[i] == FREE && self.likelihood[i] >= stop
+        self.open[i] >= stop
     }
 
     /// The chain's direction at its end: the tangent of its recent normal,
@@ -307,7 +344,7 @@ impl Tracer<'_> {
     /// a normal like `np` and the lowest eq. (5) cost, if that cost is below
     /// h_b (§4.2.1). At a T-junction nothing lies beyond the bar, so a stem
     /// stops on it.
-    fn bridge(&self, p: usize, np: [f32; 2], d: [f32; 2], stop: f32) -> Option<usize> {
+    fn bridge(&mut self, p: usize, np: [f32; 2], d: [f32; 2], stop: f32) -> Option<usize> {
         let (w, h) = (self.ridges.width as isize, self.ridges.height as isize);
         let radius = self.params.bridge;
         let pp = self.pos(p);
@@ -316,8 +353,18 @@ impl Tracer<'_> {
         // The offsets in scan order (rows, then columns), so that of two
         // equally cheap pixels the same one wins as in a plain scan; the
         // cone test needs no memory, so it comes before the pixel's own.
-        for &(dx, dy, dist) in &self.gap_offsets {
-            if (dx as f32 * d[0] + dy as f32 * d[1]) / dist < BRIDGE_CONE_COS {
+        // The cone test of every offset first, as one vectorisable loop.
+        let gaps = &self.gap_offsets;
+        self.ahead.clear();
+        self.ahead.extend(
+            gaps.dx
+                .iter()
+                .zip(&gaps.dy)
+                .zip(&gaps.dist)
+                .map(|((&dx, &dy), &dist)| !((dx * d[0] + dy * d[1]) / dist < BRIDGE_CONE_COS)),
+        );
+        for (k, &(dx, dy)) in gaps.steps.iter().enumerate() {
+            if !self.ahead[k] {
                 continue;
             }
             let (x, y) = (px + dx, py + dy);
