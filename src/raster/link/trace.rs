@@ -353,7 +353,8 @@ impl Tracer<'_> {
         // The offsets in scan order (rows, then columns), so that of two
         // equally cheap pixels the same one wins as in a plain scan; the
         // cone test needs no memory, so it comes before the pixel's own.
-        // The cone test of every offset first, as one vectorisable loop.
+        // The cone test of every offset first, as one vectorisable loop (d
+        // and the offsets are finite, so `>=` is the negation of `<`).
         let gaps = &self.gap_offsets;
         self.ahead.clear();
         self.ahead.extend(
@@ -361,7 +362,7 @@ impl Tracer<'_> {
                 .iter()
                 .zip(&gaps.dy)
                 .zip(&gaps.dist)
-                .map(|((&dx, &dy), &dist)| !((dx * d[0] + dy * d[1]) / dist < BRIDGE_CONE_COS)),
+                .map(|((&dx, &dy), &dist)| (dx * d[0] + dy * d[1]) / dist >= BRIDGE_CONE_COS),
         );
         for (k, &(dx, dy)) in gaps.steps.iter().enumerate() {
             if !self.ahead[k] {
@@ -411,14 +412,17 @@ mod tests {
 
     #[test]
     fn gap_offsets_are_beyond_a_step_and_within_the_radius_in_scan_order() {
-        let offsets = gap_offsets(7.0);
+        let offsets = GapOffsets::new(7.0);
         assert!(offsets
+            .steps
             .iter()
-            .all(|&(dx, dy, d)| { (dx * dx + dy * dy) > 2 && d <= 7.0 }));
-        assert!(offsets
+            .zip(&offsets.dist)
+            .all(|(&(dx, dy), &d)| (dx * dx + dy * dy) > 2 && d <= 7.0));
+        let steps = &offsets.steps;
+        assert!(steps
             .windows(2)
             .all(|w| (w[0].1, w[0].0) < (w[1].1, w[1].0)));
         // 149 pixels within 7, less the centre and its eight neighbours.
-        assert_eq!(offsets.len(), 149 - 9);
+        assert_eq!(steps.len(), 149 - 9);
     }
 }
