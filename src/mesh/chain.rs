@@ -7,11 +7,17 @@
 //! leaves open: FindSources returns, for a directed graph, the vertices with
 //! indegree 0 and outdegree > 0, and when none is left but edges remain
 //! (only directed cycles), every vertex with outdegree > 0; for an
-//! undirected graph, every vertex with outdegree > 0 ("chosen
-//! arbitrarily"). Lines 10–12 of BUILD-ALL-CHAINS (drop sources whose
-//! outdegree fell to 0) are done lazily: a drawn source with outdegree 0 is
-//! removed and another drawn, which picks uniformly among the live sources
-//! just the same.
+//! undirected graph, where the paper chooses starts "arbitrarily", the
+//! vertices of odd degree while there are any, then every vertex with
+//! outdegree > 0. A walk from an odd vertex can only stop at another odd
+//! vertex, so an open line (a boundary, a silhouette that ends) is one
+//! chain from end to end rather than broken wherever a start was drawn
+//! inside it (each break would cost two Fig. 9 end gaps, issue 12, item
+//! 7); once only even degrees are left, what remains is loops, each one
+//! closed chain. Lines 10–12 of BUILD-ALL-CHAINS (drop sources whose
+//! outdegree fell to 0, or for the odd starts became even) are done
+//! lazily: a drawn source that no longer qualifies is removed and another
+//! drawn, which picks uniformly among the live sources just the same.
 
 use super::rng::SplitMix64;
 use serde::Serialize;
@@ -44,7 +50,9 @@ pub fn build_all_chains(edges: &[[u32; 2]], kind: GraphKind, rng: &mut SplitMix6
     let mut chains = Vec::new();
     let mut sources = g.find_sources();
     loop {
-        if sources.is_empty() && kind == GraphKind::Directed {
+        // Undirected: odd vertices first; a source stays live while odd.
+        let odd = kind == GraphKind::Undirected && !sources.is_empty();
+        if sources.is_empty() {
             sources = (0..g.n() as u32)
                 .filter(|&v| g.outdeg[v as usize] > 0)
                 .collect();
@@ -55,13 +63,17 @@ pub fn build_all_chains(edges: &[[u32; 2]], kind: GraphKind, rng: &mut SplitMix6
         while !sources.is_empty() {
             let i = rng.below(sources.len());
             let v = sources[i];
-            if g.outdeg[v as usize] == 0 {
+            let d = g.outdeg[v as usize];
+            if d == 0 || (odd && d.is_multiple_of(2)) {
                 sources.swap_remove(i);
                 continue;
             }
             chains.push(g.build_single_chain(v, rng));
         }
-        sources = g.new_sources();
+        sources = match kind {
+            GraphKind::Directed => g.new_sources(),
+            GraphKind::Undirected => Vec::new(),
+        };
     }
 }
 
@@ -140,12 +152,15 @@ impl Graph {
         self.vertex.len()
     }
 
-    /// FindSources on the initial graph.
+    /// FindSources on the initial graph (undirected: the odd vertices).
     fn find_sources(&self) -> Vec<u32> {
         (0..self.n() as u32)
             .filter(|&v| {
                 let v = v as usize;
-                self.outdeg[v] > 0 && (self.kind == GraphKind::Undirected || self.indeg[v] == 0)
+                match self.kind {
+                    GraphKind::Undirected => !self.outdeg[v].is_multiple_of(2),
+                    GraphKind::Directed => self.outdeg[v] > 0 && self.indeg[v] == 0,
+                }
             })
             .collect()
     }
@@ -293,5 +308,25 @@ mod tests {
         assert_eq!(a, b);
         let (n, l) = chain_stats(&a);
         assert!(n >= 1 && l >= 2.0);
+    }
+
+    #[test]
+    fn an_undirected_open_line_is_one_chain_from_end_to_end() {
+        // A path of 30 edges and a T: three ends and one branch vertex.
+        let mut e: Vec<[u32; 2]> = (0..30).map(|i| [i, i + 1]).collect();
+        e.extend((0..10).map(|i| if i == 0 { [15, 100] } else { [99 + i, 100 + i] }));
+        for seed in 0..20 {
+            let c = build_all_chains(&e, GraphKind::Undirected, &mut SplitMix64::new(seed));
+            assert_eq!(edges_used(&c), 40);
+            // Two chains: end to end through the branch, and the rest.
+            assert_eq!(c.len(), 2, "seed {seed}: {c:?}");
+            for ch in &c {
+                let ends = [ch.vertices[0], *ch.vertices.last().unwrap()];
+                assert!(
+                    ends.iter().all(|v| [0, 30, 109, 15].contains(v)),
+                    "{ends:?}"
+                );
+            }
+        }
     }
 }

@@ -6,8 +6,13 @@
 //! so `next` and `face` are arithmetic and only `twin` is stored. Open
 //! boundaries have no twin. An edge shared by more than two triangles
 //! (non-manifold), or by two triangles that run it in the same direction
-//! (inconsistent orientation), is split: each of its half-edges becomes a
-//! boundary edge of its own fan, and the split is counted.
+//! (inconsistent orientation, left only on a non-orientable surface once
+//! [`super::orient`] has turned what it can), is a **fan**: each of its
+//! half-edges becomes an edge without a twin, the fan's entries lie
+//! together in `edges`, and [`HalfEdgeMesh::fans`] lists them, so that the
+//! feature classification can judge the fan as one edge
+//! ([`super::features`]) and the curvature estimators see no twin across
+//! it.
 
 use super::load::TriMesh;
 use rayon::prelude::*;
@@ -63,6 +68,8 @@ pub struct HalfEdgeMesh {
     pub non_manifold: usize,
     /// Vertex pairs whose two triangles disagree on orientation (split too).
     pub inconsistent: usize,
+    /// The fans: (first entry in `edges`, number of entries), in order.
+    pub fans: Vec<(u32, u32)>,
 }
 
 /// Cross product.
@@ -159,7 +166,10 @@ impl HalfEdgeMesh {
         let ne: usize = groups.iter().map(|g| g.edges.len()).sum();
         let mut edges = Vec::with_capacity(ne);
         let (mut non_manifold, mut inconsistent) = (0, 0);
+        let mut fans = Vec::new();
         for g in groups {
+            let base = edges.len() as u32;
+            fans.extend(g.fans.iter().map(|&(first, n)| (first + base, n)));
             for e in &g.edges {
                 if e.half[1] != NONE {
                     twin[e.half[0] as usize] = e.half[1];
@@ -198,7 +208,16 @@ impl HalfEdgeMesh {
             ring,
             non_manifold,
             inconsistent,
+            fans,
         }
+    }
+
+    /// The fan (first entry, number of entries) that edge `e` belongs to.
+    pub fn fan_of(&self, e: usize) -> Option<(usize, usize)> {
+        let k = self.fans.partition_point(|&(first, _)| first as usize <= e);
+        let (first, n) = *self.fans.get(k.checked_sub(1)?)?;
+        let (first, n) = (first as usize, n as usize);
+        (e < first + n).then_some((first, n))
     }
 
     /// The neighbours of vertex `v`.
@@ -213,12 +232,15 @@ struct Grouped {
     edges: Vec<Edge>,
     non_manifold: usize,
     inconsistent: usize,
+    /// (first entry in `edges`, number of entries) of each fan.
+    fans: Vec<(u32, u32)>,
     scratch: Vec<u32>,
 }
 
 impl Grouped {
     /// One vertex pair's half-edges `g`: a manifold edge when there are two
-    /// running opposite ways, else one boundary edge per half-edge.
+    /// running opposite ways, a boundary for one, else a fan of one edge
+    /// without a twin per half-edge.
     fn group(&mut self, g: &[u32], ends: impl Fn(usize) -> (u32, u32)) {
         let (a0, c0) = ends(g[0] as usize);
         if g.len() == 2 && ends(g[1] as usize).0 != a0 {
@@ -232,6 +254,9 @@ impl Grouped {
             self.non_manifold += 1;
         } else if g.len() == 2 {
             self.inconsistent += 1;
+        }
+        if g.len() >= 2 {
+            self.fans.push((self.edges.len() as u32, g.len() as u32));
         }
         for &h in g {
             let (a, c) = ends(h as usize);
@@ -315,6 +340,16 @@ mod tests {
             .collect::<Vec<_>>();
         assert_eq!(on01.len(), 3);
         assert!(on01.iter().all(|e| e.is_boundary()));
+        // The three entries are one fan, which each of them finds.
+        assert_eq!(he.fans.len(), 1);
+        let first = he.fans[0].0 as usize;
+        let v = he.edges[first].v;
+        assert_eq!((v[0].min(v[1]), v[0].max(v[1])), (0, 1));
+        for k in 0..3 {
+            assert_eq!(he.fan_of(first + k), Some((first, 3)));
+        }
+        assert_eq!(he.fan_of(first + 3), None);
+        assert!(first == 0 || he.fan_of(first - 1).is_none());
     }
 
     #[test]
@@ -323,5 +358,7 @@ mod tests {
         let he = HalfEdgeMesh::build(&m);
         assert_eq!(he.inconsistent, 1);
         assert!(he.edges.iter().all(|e| e.is_boundary()));
+        assert_eq!(he.fans.len(), 1);
+        assert_eq!(he.fans[0].1, 2);
     }
 }

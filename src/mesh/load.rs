@@ -213,10 +213,12 @@ mod tests {
         let (m, r) = load(obj).unwrap();
         assert_eq!(m.positions.len(), 4);
         assert_eq!(r.welded, 2);
-        // f 5 4 3 welds onto f 1 2 3 (kept: duplicates are not degenerate);
-        // f 1 2 6 is collinear.
+        // f 5 4 3 welds onto f 1 2 3 (kept: duplicates are not degenerate;
+        // it runs every edge the same way as its twin, so orientation
+        // turns it over, mesh::orient); f 1 2 6 is collinear.
         assert_eq!(r.degenerate, 1);
-        assert_eq!(m.triangles, vec![[0, 1, 2], [0, 1, 2]]);
+        assert_eq!(r.reoriented, 1);
+        assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 1]]);
     }
 
     #[test]

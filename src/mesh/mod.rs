@@ -30,6 +30,7 @@ pub mod fit;
 pub mod halfedge;
 pub mod input;
 pub mod load;
+pub mod orient;
 pub mod per_kind;
 pub mod prune;
 pub mod rng;
@@ -547,15 +548,21 @@ pub fn render(
             report.degenerate
         ));
     }
+    if report.reoriented > 0 {
+        warnings.push(format!(
+            "{} triangles turned over to agree with the orientation of their neighbours",
+            report.reoriented
+        ));
+    }
     if a.halfedge.non_manifold > 0 {
         warnings.push(format!(
-            "{} non-manifold edges (more than two triangles) drawn as boundaries of each fan",
+            "{} non-manifold edges (more than two triangles): each an outline only where all its triangles lie on one side of it",
             a.halfedge.non_manifold
         ));
     }
     if a.halfedge.inconsistent > 0 {
         warnings.push(format!(
-            "{} edges between inconsistently oriented triangles treated as boundaries",
+            "{} edges between triangles whose orientation could not be made to agree (a non-orientable surface): each an outline only where both triangles lie on one side of it",
             a.halfedge.inconsistent
         ));
     }
@@ -636,7 +643,8 @@ pub fn render(
                     .enumerate()
                     .flat_map_iter(|(i, c)| {
                         let p = part_of(c);
-                        visibility::split_runs(c, &scene, opts.hidden)
+                        let toward_eye = *kind == LineKind::Boundary;
+                        visibility::split_runs(c, &scene, opts.hidden, toward_eye)
                             .into_iter()
                             .map(move |r| (p, i, r))
                     })

@@ -45,7 +45,8 @@ impl Soup {
         }
     }
 
-    /// Checks, welds and cleans the soup. Every coordinate must be finite and
+    /// Checks, welds and cleans the soup, and orients each connected sheet
+    /// consistently ([`super::orient`]). Every coordinate must be finite and
     /// every index in range (readers report those with their own context
     /// first; this is the last guard). Without `split_parts` all triangles
     /// form one mesh welded as a whole and no parts are kept; with it
@@ -140,6 +141,7 @@ impl Soup {
                 "all {degenerate} faces are degenerate (zero area)"
             )));
         }
+        let reoriented = super::orient::orient(positions.len(), &mut triangles);
         Ok((
             TriMesh {
                 positions,
@@ -149,6 +151,7 @@ impl Soup {
             LoadReport {
                 welded,
                 degenerate,
+                reoriented,
                 ..LoadReport::default()
             },
         ))

@@ -53,6 +53,9 @@ pub struct LoadReport {
     pub welded: usize,
     /// Triangles dropped because two corners coincide or the area is zero.
     pub degenerate: usize,
+    /// Triangles turned over to agree with the orientation of their
+    /// connected sheet ([`super::orient`]).
+    pub reoriented: usize,
     /// The format the content was read as (`None` for a mesh built in code).
     pub format: Option<Format>,
     /// Things worth a warning about the file itself (its extension names

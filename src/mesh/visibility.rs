@@ -11,6 +11,12 @@
 //! boundary lies halfway between the two samples that differ. The offset
 //! only moves the depth test: strokes are drawn at the chain's own
 //! projected positions, so they lie exactly on the `source` render.
+//!
+//! On an open boundary the offset goes to the side of the surface that the
+//! eye sees (the normal turned over where it points away from the eye):
+//! a sheet seen from its back, such as the inside of a car body through a
+//! window, would otherwise hide its own edge (issue 12, item 7;
+//! docs/ARCHITECTURE.md, "Open and non-manifold meshes").
 
 use super::camera::Camera;
 use super::chain::Chain;
@@ -69,11 +75,23 @@ impl Scene<'_> {
         self.positions[v as usize].map(f64::from)
     }
 
-    /// The depth-test point of vertex v.
-    fn lifted(&self, v: u32) -> [f64; 3] {
+    /// The depth-test point of vertex v, on the side of the eye when
+    /// `toward_eye`.
+    fn lifted(&self, v: u32, toward_eye: bool) -> [f64; 3] {
         let p = self.pos(v);
-        let n = self.normals[v as usize];
-        [0, 1, 2].map(|i| p[i] + self.offset * f64::from(n[i]))
+        let n = self.normals[v as usize].map(f64::from);
+        let to_eye = if self.camera.ortho {
+            self.camera.forward.map(|c| -c)
+        } else {
+            [0, 1, 2].map(|i| self.camera.eye[i] - p[i])
+        };
+        let away = n[0] * to_eye[0] + n[1] * to_eye[1] + n[2] * to_eye[2] < 0.0;
+        let d = if toward_eye && away {
+            -self.offset
+        } else {
+            self.offset
+        };
+        [0, 1, 2].map(|i| p[i] + d * n[i])
     }
 
     /// [`Run::facing`] at `p` with (unnormalised) normal `n` and depth `z`.
@@ -120,8 +138,10 @@ fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
     [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]))
 }
 
-/// Splits `chain` into visible runs (and hidden ones when `keep_hidden`).
-pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
+/// Splits `chain` into visible runs (and hidden ones when `keep_hidden`);
+/// `toward_eye` (open boundaries) offsets the depth test to the side of
+/// the surface the eye sees.
+pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool, toward_eye: bool) -> Vec<Run> {
     let v = &chain.vertices;
     let n = v.len();
     if n < 2 {
@@ -133,7 +153,7 @@ pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
     let mut samples: Vec<(f64, State)> = Vec::with_capacity(segs * 4);
     for i in 0..segs {
         let (a, b) = (v[i], v[(i + 1) % n]);
-        let (la, lb) = (scene.lifted(a), scene.lifted(b));
+        let (la, lb) = (scene.lifted(a, toward_eye), scene.lifted(b, toward_eye));
         let len = match (scene.camera.project(la), scene.camera.project(lb)) {
             (Some(p), Some(q)) => ((p[0] - q[0]).hypot(p[1] - q[1]) * s).min(1e5),
             _ => 1.0,
@@ -145,7 +165,7 @@ pub fn split_runs(chain: &Chain, scene: &Scene, keep_hidden: bool) -> Vec<Run> {
         }
     }
     if !chain.closed {
-        samples.push((segs as f64, scene.state(scene.lifted(v[n - 1]))));
+        samples.push((segs as f64, scene.state(scene.lifted(v[n - 1], toward_eye))));
     }
     // Group equal states into parameter intervals.
     let mut groups: Vec<(f64, f64, State)> = Vec::new();
@@ -227,7 +247,7 @@ pub fn chain_points(chain: &Chain, scene: &Scene) -> Option<Triple> {
 /// Screen points, weights and ribbon facing of the chain between
 /// parameters `a < b` (they may pass the end of a closed chain, or start
 /// before 0).
-fn run_points(chain: &Chain, scene: &Scene, a: f64, b: f64) -> Option<Triple> {
+pub fn run_points(chain: &Chain, scene: &Scene, a: f64, b: f64) -> Option<Triple> {
     let v = &chain.vertices;
     let n = v.len();
     let at = |u: f64| -> Option<(Point, f32, f32)> {
@@ -341,7 +361,7 @@ mod tests {
             vertices: vec![0, 1, 2, 3],
             closed: false,
         };
-        split_runs(&chain, &scene, hidden)
+        split_runs(&chain, &scene, hidden, false)
     }
 
     #[test]
@@ -369,5 +389,39 @@ mod tests {
         let h = runs(true, true);
         assert_eq!(h.len(), 3);
         assert!(!h[1].visible);
+    }
+
+    #[test]
+    fn an_edge_of_a_sheet_seen_from_its_back_is_seen_when_offset_toward_the_eye() {
+        // A sheet below the chain (screen y 30..60, depth 10), its normals
+        // pointing away from the eye and down into it on screen.
+        let (pts, cam, _) = setup(false);
+        let verts = vec![
+            [0.0, 30.0, 10.0],
+            [60.0, 30.0, 10.0],
+            [0.0, 60.0, 10.0],
+            [60.0, 60.0, 10.0],
+        ];
+        let (zb, _) =
+            DepthBuffer::render(&verts, &[[0, 1, 2], [1, 3, 2]], 60, 60, 2, true, &[0, 0]);
+        let normals = vec![[0.0, -0.6, -0.8]; 4];
+        let w = vec![1.0; 4];
+        let scene = Scene {
+            positions: &pts,
+            normals: &normals,
+            curvature: &w,
+            camera: &cam,
+            zbuffer: &zb,
+            offset: 0.1,
+            ref_depth: 10.0,
+        };
+        let chain = Chain {
+            vertices: vec![0, 1, 2, 3],
+            closed: false,
+        };
+        assert!(split_runs(&chain, &scene, false, false).is_empty());
+        let r = split_runs(&chain, &scene, false, true);
+        assert_eq!(r.len(), 1);
+        assert_eq!(r[0].span, (0.0, 3.0));
     }
 }
