@@ -51,6 +51,7 @@ fn synthetic(n: usize) -> Drawing {
                     blurriness: Some(next() as f32),
                     curvature: None,
                     salience: None,
+                    cut_ends: [false; 2],
                 },
             }
         })

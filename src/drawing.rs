@@ -65,6 +65,11 @@ pub struct StrokeAttributes {
     /// How much an image stroke stands out (its mean likelihood, discounted
     /// when short); what T_h selects by (`raster::link::salience`).
     pub salience: Option<f32>,
+    /// Which ends (start, end) of a mesh stroke are cuts where the line
+    /// goes on out of sight (an occlusion, the canvas edge) rather than
+    /// the line's own ends: styles taper only the others (issue 12, item
+    /// 5). Not written to the SVG.
+    pub cut_ends: [bool; 2],
 }
 
 /// One line of the drawing: a smooth centre curve with a width and opacity.

@@ -104,6 +104,12 @@ pub struct MeshArgs {
     /// at chain ends); run = each visible run on its own.
     #[arg(long, value_enum, value_name = "MODE")]
     pub fit: Option<FitArg>,
+    /// Draw closed chains as open B-splines, leaving the enclosure gap of
+    /// Fig. 9 at the chain's first vertex (none at order 2, wider as m
+    /// grows): on or off for every kind, or per kind as KIND=on,… (e.g.
+    /// silhouette=on).
+    #[arg(long, value_name = "on|off|KIND=on,…", value_parser = parse_enclosure_gap)]
+    pub enclosure_gap: Option<Box<PerKindArg<bool>>>,
     /// Line weight (§3.3): screen = width from |w| whatever the line's angle
     /// to the view; ribbon = the paper's ribbon v + |w|N as the camera sees
     /// it (lines facing the viewer thin to ε).
@@ -224,6 +230,17 @@ fn parse_graph_kind(v: &str) -> Result<GraphKind, String> {
     }
 }
 
+/// `--enclosure-gap` (boxed: the one `MeshArgs` field that would make the
+/// `mesh` command's arguments much larger than the others).
+fn parse_enclosure_gap(s: &str) -> Result<Box<PerKindArg<bool>>, String> {
+    PerKindArg::parse(s, |v| match v {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(format!("`{v}`: use on or off")),
+    })
+    .map(Box::new)
+}
+
 fn parse_graph(s: &str) -> Result<PerKindArg<GraphKind>, String> {
     PerKindArg::parse(s, parse_graph_kind)
 }
@@ -262,7 +279,8 @@ fn parse_features(s: &str) -> Result<FeatureList, String> {
 
 impl MeshArgs {
     /// The library options these arguments stand for: the defaults, then
-    /// the style's per-kind `order` and `graph` (`[kinds.KIND]`), then every
+    /// the style's per-kind `order`, `graph` and `enclosure_gap`
+    /// (`[kinds.KIND]`), then every
     /// option given (checked by the library). The command line's `KIND=`
     /// entries win over the style's; a bare value sets the kinds neither
     /// names.
@@ -277,6 +295,9 @@ impl MeshArgs {
             }
             if let Some(g) = k.graph.as_deref().and_then(|g| parse_graph_kind(g).ok()) {
                 o.graph.kinds.insert(kind, g);
+            }
+            if let Some(e) = k.enclosure_gap {
+                o.enclosure_gap.kinds.insert(kind, e);
             }
         }
         self.options_over(o)
@@ -320,6 +341,9 @@ impl MeshArgs {
         }
         if let Some(m) = &self.order {
             m.apply(&mut o.order);
+        }
+        if let Some(e) = &self.enclosure_gap {
+            e.apply(&mut o.enclosure_gap);
         }
         overlay_given!(self, o;
             crease,
@@ -423,6 +447,12 @@ mod tests {
         let g = parse_graph("crease=directed").unwrap();
         assert_eq!(g.kinds[&LineKind::Crease], GraphKind::Directed);
         assert!(parse_graph("crease=sideways").is_err());
+        let e = parse_enclosure_gap("off,silhouette=on").unwrap();
+        assert_eq!(
+            (e.default, e.kinds[&LineKind::Silhouette]),
+            (Some(false), true)
+        );
+        assert!(parse_enclosure_gap("yes").is_err());
         assert!(parse_features("ridge").is_err());
     }
 }

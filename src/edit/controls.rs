@@ -178,6 +178,7 @@ pub fn mesh() -> Vec<Control> {
             range(0.0, 5.0, 0.1),
         ),
         control("fit", "fit strokes on", choice(&["chain", "run"])),
+        control("enclosure-gap", "enclosure gap (Fig. 9)", Widget::Flag),
         control("weight", "weight", choice(&["screen", "ribbon"])),
         control("graph", "graph", choice(&["undirected", "directed"])),
         control("seed", "seed", range(0.0, 1000.0, 1.0)),

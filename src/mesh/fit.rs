@@ -12,8 +12,71 @@
 //! index plus fraction, as [`super::visibility::Run::span`]) is curve
 //! parameter s = u − (m − 2)/2, in spans (clamped to the curve on an open
 //! chain, wrapped on a closed one).
+//!
+//! Each piece knows which of its ends are cuts ([`Piece::cut_ends`]), and
+//! styles taper only the others. A closed chain is a closed curve unless
+//! `--enclosure-gap` asks for Fig. 9's enclosure ([`pieces`]).
 
 use kurbo::{BezPath, ParamCurve, PathSeg};
+
+/// A stretch of a chain to draw as one stroke.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Piece {
+    /// Chain parameters of its ends (vertex index plus fraction).
+    pub span: (f64, f64),
+    /// Which ends (start, end) are cuts (an occlusion, the canvas edge)
+    /// rather than the chain's own ends: styles leave them untapered.
+    pub cut_ends: [bool; 2],
+    /// The whole closed chain as a closed curve.
+    pub closed: bool,
+}
+
+/// The pieces of a run with chain parameters `span` on a chain of `n`
+/// vertices. An open chain's ends are at 0 and n − 1; a closed chain has
+/// none, and a run over all of it (`whole`) is one closed curve, unless
+/// `gap` asks for the enclosure of Fig. 9: then the chain is drawn as the
+/// open B-spline of its n + 1 vertices v₀ … v_{n−1}, v₀, whose real ends
+/// meet at v₀ (parameters 0 and n) with the Fig. 9 gap between them, and a
+/// run across v₀ becomes two pieces that end there.
+pub fn pieces(span: (f64, f64), whole: bool, n: usize, closed: bool, gap: bool) -> Vec<Piece> {
+    let piece = |a: f64, b: f64, cut_ends: [bool; 2]| Piece {
+        span: (a, b),
+        cut_ends,
+        closed: false,
+    };
+    let (a, b) = span;
+    let nf = n as f64;
+    if !closed {
+        let last = n.saturating_sub(1) as f64;
+        return vec![piece(a, b, [a > 0.0, b < last])];
+    }
+    if !gap {
+        return vec![if whole {
+            Piece {
+                span: (0.0, nf),
+                cut_ends: [false; 2],
+                closed: true,
+            }
+        } else {
+            piece(a, b, [true; 2])
+        }];
+    }
+    if whole {
+        return vec![piece(0.0, nf, [false; 2])];
+    }
+    let parts = if a < 0.0 {
+        vec![(a + nf, nf), (0.0, b)]
+    } else if b > nf {
+        vec![(a, nf), (0.0, b - nf)]
+    } else {
+        vec![(a, b)]
+    };
+    parts
+        .into_iter()
+        .filter(|(a, b)| b - a > 1e-9)
+        .map(|(a, b)| piece(a, b, [a != 0.0, b != nf]))
+        .collect()
+}
 
 /// A chain's whole B-spline, as its segments, ready to be cut.
 pub struct WholeCurve {
@@ -148,5 +211,47 @@ mod tests {
         assert_eq!(profile_at(&v, 2, false, 0.75), 1.5);
         assert_eq!(profile_at(&v, 2, false, 9.0), 4.0);
         assert_eq!(profile_at(&v, 2, true, 2.25), 0.5);
+    }
+
+    #[test]
+    fn pieces_know_their_cut_ends_and_the_enclosure_gap_splits_at_the_first_vertex() {
+        // Open chain of 10 vertices: ends at 0 and 9 are real.
+        assert_eq!(
+            pieces((0.0, 4.5), false, 10, false, false)[0].cut_ends,
+            [false, true]
+        );
+        assert_eq!(
+            pieces((2.0, 9.0), false, 10, false, false)[0].cut_ends,
+            [true, false]
+        );
+        // Closed chain seen whole: a closed curve, or with the gap one open
+        // piece from v0 round to v0 with two real ends.
+        let c = pieces((0.0, 8.0), true, 8, true, false);
+        assert!(c.len() == 1 && c[0].closed);
+        let g = pieces((0.0, 8.0), true, 8, true, true);
+        assert_eq!(
+            g,
+            [Piece {
+                span: (0.0, 8.0),
+                cut_ends: [false, false],
+                closed: false
+            }]
+        );
+        // A run across v0 of a closed chain: one piece cut at both ends, or
+        // with the gap two pieces that end (really) at v0.
+        let r = pieces((-1.5, 2.25), false, 8, true, false);
+        assert_eq!(r.len(), 1);
+        assert_eq!(r[0].cut_ends, [true, true]);
+        let r = pieces((-1.5, 2.25), false, 8, true, true);
+        assert_eq!(r.len(), 2);
+        assert_eq!((r[0].span, r[0].cut_ends), ((6.5, 8.0), [true, false]));
+        assert_eq!((r[1].span, r[1].cut_ends), ((0.0, 2.25), [false, true]));
+        let r = pieces((6.0, 9.0), false, 8, true, true);
+        assert_eq!(r[1].span, (0.0, 1.0));
+        // A run away from v0 is cut at both ends either way.
+        assert_eq!(
+            pieces((2.0, 5.0), false, 8, true, true)[0].cut_ends,
+            [true, true]
+        );
     }
 }

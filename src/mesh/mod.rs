@@ -131,6 +131,10 @@ pub struct MeshOptions {
     /// visibility changes, or to each visible run on its own (default
     /// chain; see [`fit`]).
     pub fit: FitMode,
+    /// Draw closed chains as open B-splines, per kind, leaving the Fig. 9
+    /// enclosure gap at the chain's first vertex (default off for all; see
+    /// [`fit::pieces`]).
+    pub enclosure_gap: PerKind<bool>,
     /// Screen-space width or the paper's ribbon seen by the camera
     /// (default screen).
     pub weight: weight::WeightMode,
@@ -180,6 +184,7 @@ impl Default for MeshOptions {
             offset: 0.005,
             hidden: false,
             fit: FitMode::Chain,
+            enclosure_gap: PerKind::uniform(false),
             weight: weight::WeightMode::Screen,
             min_weight: 0.25,
             weight_scale: 3.0,
@@ -667,8 +672,10 @@ pub fn render(
     for (((kind, chains), (_, runs)), &pruned) in a.chains.iter().zip(&runs).zip(&a.pruned) {
         let (made, parts): (Vec<Stroke>, Vec<u32>) = runs
             .par_iter()
-            .filter_map(|(p, i, r)| {
-                make_stroke(*kind, &chains[*i], r, &scene, w_ref, opts).map(|s| (s, *p))
+            .flat_map_iter(|(p, i, r)| {
+                make_strokes(*kind, &chains[*i], r, &scene, w_ref, opts)
+                    .into_iter()
+                    .map(move |s| (s, *p))
             })
             .unzip();
         stroke_parts.extend(parts);
@@ -738,18 +745,20 @@ pub fn render(
 /// A visible (or hidden) run with its part and the index of its chain.
 type PartRun = (u32, usize, Run);
 
-/// One run as a stroke: B-spline centre line of order m and the same
+/// One run as strokes: B-spline centre lines of order m and the same
 /// B-spline applied to the relative weights as the width profile, fitted
-/// to the whole chain and cut to the run ([`fit`]) or to the run alone.
-fn make_stroke(
+/// to the whole chain and cut to the run ([`fit`]; two strokes when an
+/// enclosure gap falls inside the run) or to the run alone.
+fn make_strokes(
     kind: LineKind,
     chain: &Chain,
     run: &Run,
     scene: &Scene,
     w_ref: f32,
     opts: &MeshOptions,
-) -> Option<Stroke> {
+) -> Vec<Stroke> {
     let m = opts.order.get(kind);
+    let gap = chain.closed && opts.enclosure_gap.get(kind);
     let rel = |w: &[f32], f: &[f32]| -> Vec<f64> {
         w.iter()
             .zip(f)
@@ -759,66 +768,106 @@ fn make_stroke(
             })
             .collect()
     };
-    let whole = match opts.fit {
+    let stroke = |curve: kurbo::BezPath,
+                  profile: Vec<f64>,
+                  points: Vec<kurbo::Point>,
+                  closed: bool,
+                  cut_ends: [bool; 2],
+                  weights: &[f32]|
+     -> Option<Stroke> {
+        if curve.is_empty() {
+            return None;
+        }
+        let mean = weights.iter().sum::<f32>() / weights.len().max(1) as f32;
+        Some(Stroke {
+            kind,
+            points,
+            profile: profile.into_iter().map(|x| x as f32).collect(),
+            curve,
+            closed,
+            width: opts.weight_scale,
+            opacity: 1.0,
+            visible: run.visible,
+            attributes: StrokeAttributes {
+                curvature: Some(mean),
+                cut_ends,
+                ..StrokeAttributes::default()
+            },
+        })
+    };
+    let Some((mut pts, mut w, mut f)) = (match opts.fit {
         FitMode::Chain => visibility::chain_points(chain, scene),
         FitMode::Run => None,
-    };
-    let (curve, profile): (kurbo::BezPath, Vec<f64>) = match whole {
-        Some((pts, w, f)) => {
-            let closed = chain.closed;
-            let spans = span_count(pts.len(), m, closed);
-            if spans == 0 {
-                return None;
-            }
-            let path = if closed {
-                uniform_bspline_closed(&pts, m)
-            } else {
-                uniform_bspline(&pts, m)
-            };
-            let values = uniform_bspline_values(&rel(&w, &f), m, closed, 2);
-            if run.closed {
-                (path, values)
-            } else {
-                let (piece, ranges) =
-                    fit::WholeCurve::new(&path, m, spans, closed).cut(run.span.0, run.span.1)?;
-                let at = |s: f64| fit::profile_at(&values, spans, closed, s);
-                let mut p: Vec<f64> = ranges
-                    .iter()
-                    .flat_map(|&(a, b)| [at(a), at(0.5 * (a + b))])
-                    .collect();
-                p.push(at(ranges[ranges.len() - 1].1));
-                (piece, p)
-            }
+    }) else {
+        // --fit run: each run on its own, every end a curve end.
+        let (mut pts, mut w, mut f) = (run.points.clone(), run.weights.clone(), run.facing.clone());
+        let closed = run.closed && !gap;
+        if run.closed && gap {
+            pts.push(pts[0]);
+            w.push(w[0]);
+            f.push(f[0]);
         }
-        None => {
-            let path = if run.closed {
-                uniform_bspline_closed(&run.points, m)
-            } else {
-                uniform_bspline(&run.points, m)
-            };
-            let values = uniform_bspline_values(&rel(&run.weights, &run.facing), m, run.closed, 2);
-            (path, values)
-        }
+        let path = if closed {
+            uniform_bspline_closed(&pts, m)
+        } else {
+            uniform_bspline(&pts, m)
+        };
+        let values = uniform_bspline_values(&rel(&w, &f), m, closed, 2);
+        return stroke(path, values, pts, closed, [false; 2], &w)
+            .into_iter()
+            .collect();
     };
-    if curve.is_empty() {
-        return None;
+    let n = chain.vertices.len();
+    if gap {
+        pts.push(pts[0]);
+        w.push(w[0]);
+        f.push(f[0]);
     }
-    let profile = profile.into_iter().map(|x| x as f32).collect();
-    let mean = run.weights.iter().sum::<f32>() / run.weights.len() as f32;
-    Some(Stroke {
-        kind,
-        points: run.points.clone(),
-        profile,
-        curve,
-        closed: run.closed,
-        width: opts.weight_scale,
-        opacity: 1.0,
-        visible: run.visible,
-        attributes: StrokeAttributes {
-            curvature: Some(mean),
-            ..StrokeAttributes::default()
-        },
-    })
+    let closed = chain.closed && !gap;
+    let spans = span_count(pts.len(), m, closed);
+    if spans == 0 {
+        return Vec::new();
+    }
+    let path = if closed {
+        uniform_bspline_closed(&pts, m)
+    } else {
+        uniform_bspline(&pts, m)
+    };
+    let values = uniform_bspline_values(&rel(&w, &f), m, closed, 2);
+    let whole = fit::WholeCurve::new(&path, m, spans, closed);
+    let pieces = fit::pieces(run.span, run.closed, n, chain.closed, gap);
+    let single = pieces.len() == 1;
+    pieces
+        .into_iter()
+        .filter_map(|pc| {
+            if pc.closed {
+                return stroke(
+                    path.clone(),
+                    values.clone(),
+                    run.points.clone(),
+                    true,
+                    [false; 2],
+                    &run.weights,
+                );
+            }
+            let (piece, ranges) = whole.cut(pc.span.0, pc.span.1)?;
+            let at = |s: f64| fit::profile_at(&values, spans, closed, s);
+            let mut p: Vec<f64> = ranges
+                .iter()
+                .flat_map(|&(a, b)| [at(a), at(0.5 * (a + b))])
+                .collect();
+            p.push(at(ranges[ranges.len() - 1].1));
+            let (points, weights) = if run.closed {
+                (pts.clone(), w.clone())
+            } else if single {
+                (run.points.clone(), run.weights.clone())
+            } else {
+                let (q, w, _) = visibility::run_points(chain, scene, pc.span.0, pc.span.1)?;
+                (q, w)
+            };
+            stroke(piece, p, points, false, pc.cut_ends, &weights)
+        })
+        .collect()
 }
 
 /// Every option, the camera and the reference curvature, by long option name.

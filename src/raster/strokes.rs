@@ -126,6 +126,7 @@ pub fn build_stroke(
             blurriness: Some(b),
             curvature: None,
             salience: Some(salience),
+            cut_ends: [false; 2],
         },
     })
 }

@@ -620,6 +620,7 @@ mod tests {
                 blurriness: Some(0.25),
                 curvature: None,
                 salience: None,
+                cut_ends: [false; 2],
             },
         };
         Drawing {

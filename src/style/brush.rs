@@ -103,8 +103,7 @@ impl Centre {
             let mut hw = 0.5 * width * profile_at(profile, t);
             if taper_frac > 0.0 {
                 let s = self.fraction(t);
-                let x = (s.min(1.0 - s) / taper_frac).clamp(0.0, 1.0);
-                hw *= 1.0 - (1.0 - x) * (1.0 - x);
+                hw *= ease(s.min(1.0 - s) / taper_frac);
             }
             hw
         }
@@ -115,6 +114,54 @@ impl Centre {
     pub(super) fn tapers(&self, width: f64, closed: bool, brush: &Brush) -> bool {
         !closed && (brush.taper * self.length).min(brush.max_taper_widths * width) > 0.0
     }
+}
+
+/// The taper's width factor at `x` taper lengths from a stroke's end.
+fn ease(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    1.0 - (1.0 - x) * (1.0 - x)
+}
+
+/// `profile` (over `curve`'s parameter, see [`crate::Stroke::profile`])
+/// with `brush`'s taper laid on at the ends `taper` names only, sampled
+/// finely enough for the taper; drawn with a brush of no taper, the other
+/// ends stay at full width with round caps (a mesh line cut by an
+/// occlusion, issue 12, item 5). `None` when the curve has no length.
+pub(super) fn taper_ends(
+    curve: &BezPath,
+    width: f64,
+    profile: &[f32],
+    brush: &Brush,
+    taper: [bool; 2],
+) -> Option<Vec<f32>> {
+    let centre = Centre::new(curve)?;
+    let taper_len = (brush.taper * centre.length).min(brush.max_taper_widths * width);
+    let taper_frac = taper_len / centre.length;
+    // Sixteen samples over the taper where it is shortest in parameter.
+    let n = if taper_frac > 0.0 {
+        (16.0 / taper_frac).ceil().clamp(2.0, 4096.0) as usize
+    } else {
+        2
+    };
+    let n = n.max(profile.len());
+    Some(
+        (0..n)
+            .map(|i| {
+                let t = i as f64 / (n - 1) as f64;
+                let s = centre.fraction(t);
+                let mut w = profile_at(profile, t);
+                if taper_frac > 0.0 {
+                    if taper[0] {
+                        w *= ease(s / taper_frac);
+                    }
+                    if taper[1] {
+                        w *= ease((1.0 - s) / taper_frac);
+                    }
+                }
+                w as f32
+            })
+            .collect(),
+    )
 }
 
 /// The unit normal (left of the direction of travel) of `c` at `t`.

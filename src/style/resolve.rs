@@ -148,6 +148,9 @@ pub fn resolve(drawing: &Drawing, style: &Style, px_per_mm: f64) -> Vec<Vec<Mark
                 .map(|d| d * unit)
                 .collect();
             let profile = profile(st, style);
+            // A mesh line cut by an occlusion keeps its width at the cut.
+            let cut = st.attributes.cut_ends;
+            let blunt = cut.contains(&true) && !st.closed && !spec.plotter && pattern.is_empty();
             let passes = if spec.plotter { 1 } else { spec.passes };
             let pass_opacity = if passes > 1 { spec.pass_opacity } else { 1.0 };
             (0..passes)
@@ -164,21 +167,40 @@ pub fn resolve(drawing: &Drawing, style: &Style, px_per_mm: f64) -> Vec<Vec<Mark
                     let centre = jitter(&st.curve, amount, seed);
                     let pieces = dash(&centre, &pattern);
                     let closed = st.closed && pattern.is_empty();
+                    let tapered = blunt
+                        .then(|| {
+                            let ends = [!cut[0], !cut[1]];
+                            super::brush::taper_ends(
+                                &pieces[0],
+                                width,
+                                &profile,
+                                &style.brush,
+                                ends,
+                            )
+                        })
+                        .flatten();
+                    let brush = match tapered {
+                        Some(_) => Brush {
+                            taper: 0.0,
+                            ..style.brush
+                        },
+                        None => style.brush,
+                    };
                     Mark {
                         stroke: k,
                         pass,
                         colour,
                         opacity: (opacity * pass_opacity).clamp(0.0, 1.0),
                         width,
-                        profile: if pattern.is_empty() {
-                            profile.clone()
-                        } else {
-                            Vec::new()
+                        profile: match tapered {
+                            Some(p) => p,
+                            None if pattern.is_empty() => profile.clone(),
+                            None => Vec::new(),
                         },
                         centre,
                         pieces,
                         closed,
-                        brush: style.brush,
+                        brush,
                     }
                 })
                 .collect()

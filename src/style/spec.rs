@@ -160,6 +160,9 @@ pub struct KindSpec {
     /// Mesh kinds only: the chaining graph, `directed` or `undirected`
     /// (`--graph KIND=G`).
     pub graph: Option<String>,
+    /// Mesh kinds only: closed chains drawn with the Fig. 9 enclosure gap
+    /// (`--enclosure-gap KIND=on`).
+    pub enclosure_gap: Option<bool>,
 }
 
 /// A whole style file.
