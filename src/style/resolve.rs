@@ -148,9 +148,14 @@ pub fn resolve(drawing: &Drawing, style: &Style, px_per_mm: f64) -> Vec<Vec<Mark
                 .map(|d| d * unit)
                 .collect();
             let profile = profile(st, style);
-            // A mesh line cut by an occlusion keeps its width at the cut.
+            // A mesh line cut by an occlusion keeps its width at the cut
+            // (issue 12, item 5): only a tapering brush has anything to do.
             let cut = st.attributes.cut_ends;
-            let blunt = cut.contains(&true) && !st.closed && !spec.plotter && pattern.is_empty();
+            let blunt = cut.contains(&true)
+                && !st.closed
+                && !spec.plotter
+                && pattern.is_empty()
+                && style.brush.taper > 0.0;
             let passes = if spec.plotter { 1 } else { spec.passes };
             let pass_opacity = if passes > 1 { spec.pass_opacity } else { 1.0 };
             (0..passes)
