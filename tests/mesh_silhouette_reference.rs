@@ -128,6 +128,19 @@ fn an_open_mesh_with_non_manifold_fans_meets_the_open_targets() {
 }
 
 #[test]
+fn the_open_fixture_is_reoriented_and_its_fans_are_one_edge_each() {
+    let opts = fewlines::mesh::MeshOptions::default();
+    let r = fewlines::mesh::draw_mesh(&common::fixture("meshes/open-fan.obj"), &opts).unwrap();
+    // The band of 8 segments × 31 triangles written the other way round.
+    assert_eq!(r.load.reoriented, 248);
+    let said = |s: &str| r.warnings.iter().any(|w| w.contains(s));
+    assert!(said("248 triangles turned over"), "{:?}", r.warnings);
+    // The fin's 16 meridian edges and the book's 16 spine edges.
+    assert!(said("32 non-manifold edges"), "{:?}", r.warnings);
+    assert!(!said("could not be made to agree"), "{:?}", r.warnings);
+}
+
+#[test]
 fn the_reference_outlines_a_square_seen_head_on_and_nothing_inside() {
     // A unit square in the plane z = 0, seen from +z (AZ 0, EL 0).
     let obj = "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3\nf 1 3 4\n";

@@ -137,6 +137,19 @@ fn the_enclosure_gap_opens_a_closed_chain_by_the_order_and_per_kind() {
     let mut boundary_only = PerKind::uniform(false);
     boundary_only.kinds.insert(LineKind::Boundary, true);
     assert!(sphere_outline(boundary_only, 4)[0].closed);
+    // Fitted per run, a loop seen whole opens the same way.
+    let opts = MeshOptions {
+        features: vec![LineKind::Silhouette],
+        enclosure_gap: PerKind::uniform(true),
+        order: PerKind::uniform(4),
+        fit: fewlines::mesh::FitMode::Run,
+        ..MeshOptions::default()
+    };
+    let d = draw_mesh(&fixture("uvsphere-blender.obj"), &opts)
+        .unwrap()
+        .drawing;
+    assert_eq!(d.strokes.len(), 1);
+    assert!(!d.strokes[0].closed && ends_apart(&d.strokes[0]) > 5.0);
 }
 
 #[test]
