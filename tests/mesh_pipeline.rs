@@ -146,7 +146,14 @@ fn directed_chaining_gives_more_and_shorter_chains() {
                 ..MeshOptions::default()
             };
             let a = analyse(&m, &opts).unwrap();
-            let all: Vec<_> = a.chains.iter().flat_map(|(_, c)| c.iter()).collect();
+            // Not silhouettes: their hidden concave ends are trimmed, and
+            // where chains end depends on the graph (src/mesh/concave.rs).
+            let all: Vec<_> = a
+                .chains
+                .iter()
+                .filter(|(k, _)| *k != LineKind::Silhouette)
+                .flat_map(|(_, c)| c.iter())
+                .collect();
             let edges: usize = all
                 .iter()
                 .map(|c| c.vertices.len() - 1 + usize::from(c.closed))

@@ -24,6 +24,7 @@
 
 pub mod camera;
 pub mod chain;
+pub mod concave;
 pub mod curvature;
 pub mod features;
 pub mod fit;
@@ -424,6 +425,7 @@ pub fn analyse_with_camera(
             .resolve(w.iter().map(|x| -x), CURVATURE_FLOOR),
     };
     let kinds = features::classify_edges(&he, &front, &w, &params);
+    let concave = concave::concave_silhouettes(mesh, &he, &kinds);
     let sugg = match (&tensors, want_suggestive) {
         (Some(t), true) => Some(suggestive::find(
             mesh,
@@ -461,6 +463,10 @@ pub fn analyse_with_camera(
                 .collect(),
         };
         let built = chain::build_all_chains(&edges, opts.graph.get(kind), &mut rng);
+        let built = match kind {
+            LineKind::Silhouette => concave::trim_hidden_ends(built, &concave),
+            _ => built,
+        };
         let (kept, dropped) = match kind {
             LineKind::Cap => prune::prune(
                 built,
