@@ -2,11 +2,17 @@
 //! (contour linking, colour gradient) for one file, for finding where a
 //! whole-process run spends its time:
 //! `cargo run --release --example phase_times -- IMAGE [REPEATS]`.
-//! Each phase is run REPEATS times (default 5) and the median is printed.
+//! Each phase is run REPEATS times (default 5); the median is printed, and
+//! the first run's time (cold: fresh allocations fault their pages in, as
+//! in a whole process) beside it.
 
 use fewlines::raster::colour::{GradientKind, Planes};
 use fewlines::raster::{fields, link, load, ridge, stages, ImageOptions};
 use std::time::Instant;
+
+thread_local! {
+    static FIRST: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) };
+}
 
 fn median_ms<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     let mut times = Vec::with_capacity(repeats);
@@ -17,6 +23,7 @@ fn median_ms<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
         times.push(t.elapsed().as_secs_f64() * 1e3);
         last = Some(out);
     }
+    FIRST.with(|c| c.set(times[0]));
     times.sort_by(f64::total_cmp);
     (times[repeats / 2], last.expect("at least one repeat"))
 }
@@ -29,7 +36,8 @@ fn main() {
     let mut total = 0.0;
     let mut lap = |name: &str, ms: f64| {
         total += ms;
-        println!("{name:>12}: {ms:7.1} ms");
+        let first = FIRST.with(|c| c.get());
+        println!("{name:>12}: {ms:7.1} ms   (first {first:6.1} ms)");
     };
     let (ms, loaded) = median_ms(repeats, || {
         load::load_image(path.as_ref(), &opts.limits()).expect("load")

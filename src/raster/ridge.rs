@@ -1,6 +1,7 @@
 //! Ridge pixels of the global likelihood: local maxima of L across the line
 //! direction (§4.2.1).
 
+use super::simd;
 use rayon::prelude::*;
 
 /// The ridge pixels of a likelihood field and their directions.
@@ -30,49 +31,73 @@ pub const RIDGE_NOISE_FLOOR: f32 = 0.02;
 /// the normal (bilinear samples), strictly more on one side, so a crest that
 /// falls between two pixels marks only one of them.
 pub fn find_ridges(l: &[f32], width: usize, height: usize, low: f32) -> Ridges {
-    let per_pixel: Vec<(bool, [f32; 2], f32)> = (0..width * height)
-        .into_par_iter()
-        .map(|i| {
-            let v = l[i];
-            if v <= low || v <= RIDGE_NOISE_FLOOR {
-                return (false, [0.0, 0.0], 0.0);
-            }
-            let (x, y) = (i % width, i / width);
-            let (lambda, n) = hessian_normal(l, width, height, x, y);
-            if lambda >= 0.0 {
-                return (false, [0.0, 0.0], 0.0);
-            }
-            let (ahead, behind) = along_normal(l, width, height, x, y, n);
-            let is_max = v >= ahead && v >= behind && (v > ahead || v > behind);
-            if !is_max {
-                return (false, [0.0, 0.0], 0.0);
-            }
-            // Parabola through (−1, behind), (0, v), (1, ahead).
-            let curv = ahead - 2.0 * v + behind;
-            let offset = if curv < 0.0 {
-                (0.5 * (behind - ahead) / curv).clamp(-0.5, 0.5)
-            } else {
-                0.0
-            };
-            (true, n, offset)
-        })
-        .collect();
+    let isa = simd::active();
     let mut ridges = Ridges {
         width,
         height,
-        is_ridge: Vec::with_capacity(width * height),
-        normal: Vec::with_capacity(width * height),
-        offset: Vec::with_capacity(width * height),
+        is_ridge: vec![false; width * height],
+        normal: vec![[0.0, 0.0]; width * height],
+        offset: vec![0.0; width * height],
     };
-    for (r, n, o) in per_pixel {
-        ridges.is_ridge.push(r);
-        ridges.normal.push(n);
-        ridges.offset.push(o);
-    }
+    let row = width.max(1);
+    ridges
+        .is_ridge
+        .par_chunks_mut(row)
+        .zip(ridges.normal.par_chunks_mut(row))
+        .zip(ridges.offset.par_chunks_mut(row))
+        .enumerate()
+        .for_each(|(y, ((is_ridge, normal), offset))| {
+            simd::run(
+                isa,
+                #[inline(always)]
+                || {
+                    for x in 0..is_ridge.len() {
+                        if let Some((n, o)) = ridge_at(l, width, height, low, x, y) {
+                            (is_ridge[x], normal[x], offset[x]) = (true, n, o);
+                        }
+                    }
+                },
+            )
+        });
     ridges
 }
 
+/// The normal and sub-pixel offset of pixel (x, y) if it is a ridge pixel
+/// (see [`find_ridges`]).
+#[inline(always)]
+fn ridge_at(
+    l: &[f32],
+    width: usize,
+    height: usize,
+    low: f32,
+    x: usize,
+    y: usize,
+) -> Option<([f32; 2], f32)> {
+    let v = l[y * width + x];
+    if v <= low || v <= RIDGE_NOISE_FLOOR {
+        return None;
+    }
+    let (lambda, n) = hessian_normal(l, width, height, x, y);
+    if lambda >= 0.0 {
+        return None;
+    }
+    let (ahead, behind) = along_normal(l, width, height, x, y, n);
+    let is_max = v >= ahead && v >= behind && (v > ahead || v > behind);
+    if !is_max {
+        return None;
+    }
+    // Parabola through (−1, behind), (0, v), (1, ahead).
+    let curv = ahead - 2.0 * v + behind;
+    let offset = if curv < 0.0 {
+        (0.5 * (behind - ahead) / curv).clamp(-0.5, 0.5)
+    } else {
+        0.0
+    };
+    Some((n, offset))
+}
+
 /// L at pixel (x, y), the border replicated.
+#[inline(always)]
 fn at(l: &[f32], width: usize, height: usize, x: isize, y: isize) -> f32 {
     let x = x.clamp(0, width as isize - 1) as usize;
     let y = y.clamp(0, height as isize - 1) as usize;
@@ -80,6 +105,7 @@ fn at(l: &[f32], width: usize, height: usize, x: isize, y: isize) -> f32 {
 }
 
 /// L sampled bilinearly at (x, y).
+#[inline(always)]
 fn sample(l: &[f32], width: usize, height: usize, x: f32, y: f32) -> f32 {
     let at = |x, y| at(l, width, height, x, y);
     let (fx, fy) = (x.floor(), y.floor());
@@ -92,6 +118,7 @@ fn sample(l: &[f32], width: usize, height: usize, x: f32, y: f32) -> f32 {
 
 /// L's Hessian at pixel (x, y) by central differences: its smallest (most
 /// negative) eigenvalue and that eigenvector, the direction across a ridge.
+#[inline(always)]
 pub fn hessian_normal(
     l: &[f32],
     width: usize,
@@ -109,6 +136,7 @@ pub fn hessian_normal(
 }
 
 /// L one pixel ahead of and behind pixel (x, y) along `n` (bilinear samples).
+#[inline(always)]
 pub fn along_normal(
     l: &[f32],
     width: usize,

@@ -14,6 +14,7 @@ use super::options::ImageOptions;
 use super::ridge::{self, Ridges};
 use super::strokes::{self, StrokeParams};
 use crate::Stroke;
+use rayon::prelude::*;
 
 /// The fields stage on the CPU: the gradient of `planes` (colour where they
 /// hold CIELAB, else luminance; bent by `guide`, eqs. (12)–(13)), the fields
@@ -176,7 +177,7 @@ pub fn strokes(
     let params = strokes_key(opts);
     linked
         .paths
-        .iter()
+        .par_iter()
         .zip(&linked.salience)
         .filter_map(|(p, &s)| strokes::build_stroke(p, s, ridges, fields, &params))
         .collect()
