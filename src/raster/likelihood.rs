@@ -52,9 +52,10 @@ fn floor_i32(x: f32) -> i32 {
     }
 }
 
-/// Pixels a splat writes at a time: spans are padded to a multiple of this
-/// so the inner loop has no scalar tail (most spans are 3–15 px long).
-pub const SPLAT_LANES: usize = 4;
+/// Pixels a splat writes at a time: a splat covers its ellipse's bounding
+/// box in whole blocks of this many pixels, so the inner loop has no scalar
+/// tail (most boxes are 3–15 px wide).
+pub const SPLAT_LANES: usize = 8;
 
 /// A window of an accumulation buffer: `width` columns (the image's) and the
 /// rows `y0 ..` of the image that it holds.
@@ -92,157 +93,41 @@ pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32,
         .min(acc.y0 + acc.rows - 1)
         .min(acc.image_height - 1);
     let (inv_h2, inv_s2) = (1.0 / (h * h), 1.0 / (s * s));
-    // r² = (u/h)² + (v/s)² = a·dx² + 2b·dx + c along a row; the row's pixels
-    // inside the ellipse are those where that is below 1.
-    let a = tx * tx * inv_h2 + nx * nx * inv_s2;
-    let b_per_dy = tx * ty * inv_h2 + nx * ny * inv_s2;
-    let c_per_dy2 = ty * ty * inv_h2 + ny * ny * inv_s2;
-    let inv_a = 1.0 / a;
-    let last_x = acc.width as i32 - 1;
-    let mut y = y0;
-    while y <= y1 {
-        // The spans of eight rows at once: the square roots and roundings,
-        // which would otherwise stand in each row's way, as vector work.
-        let spans = RowSpans::of(y, cx, cy, (a, b_per_dy, c_per_dy2, inv_a));
-        let rows = (y1 - y + 1).min(8) as usize;
-        for k in 0..rows {
-            let y = y + k as i32;
-            if spans.disc[k] <= 0.0 {
-                continue;
-            }
-            let x0 = spans.x0[k].max(0);
-            let x1 = spans.x1[k].min(last_x);
-            if x0 > x1 {
-                continue;
-            }
-            let dy = spans.dy[k];
-            row_splat(
-                acc,
-                (y, dy),
-                (x0, x1),
-                cx,
-                (tx, ty, nx, ny),
-                (inv_h2, inv_s2),
-                weight,
-            );
-        }
-        y += 8;
+    // The ellipse's bounding box in x; every row is evaluated over the same
+    // whole number of eight-pixel blocks from its left edge, which keeps
+    // the loop free of branches that depend on the row. Pixels of the box
+    // outside the ellipse have r ≥ 1, where φ = 0: they add exactly 0.
+    let ex = (h * h * tx * tx + s * s * nx * nx).sqrt();
+    let x0 = ceil_i32(cx - ex).max(0);
+    let x1 = floor_i32(cx + ex).min(acc.width as i32 - 1);
+    if x0 > x1 || y0 > y1 {
+        return;
     }
-}
-
-/// For eight rows from `y`: dy = y − c_y, the discriminant of the row's
-/// r² = 1 crossing, and the first and last pixel inside the ellipse.
-struct RowSpans {
-    dy: [f32; 8],
-    disc: [f32; 8],
-    x0: [i32; 8],
-    x1: [i32; 8],
-}
-
-impl RowSpans {
-    #[inline(always)]
-    fn of(
-        y: i32,
-        cx: f32,
-        cy: f32,
-        (a, b_per_dy, c_per_dy2, inv_a): (f32, f32, f32, f32),
-    ) -> RowSpans {
-        let mut dy = [0.0f32; 8];
-        for (k, d) in dy.iter_mut().enumerate() {
-            *d = (y + k as i32) as f32 - cy;
-        }
-        let dyl = Lanes(dy);
-        let b = Lanes::splat(b_per_dy) * dyl;
-        let c = Lanes::splat(c_per_dy2) * dyl * dyl;
-        let disc = b * b - Lanes::splat(a) * (c - Lanes::splat(1.0));
-        // NaN where disc < 0: those rows are skipped.
-        let root = disc.sqrt();
-        let neg_b = b.map(|v| -v);
-        let lo = Lanes::splat(cx) + (neg_b - root) * Lanes::splat(inv_a);
-        let hi = Lanes::splat(cx) + (neg_b + root) * Lanes::splat(inv_a);
-        let mut x0 = [0i32; 8];
-        let mut x1 = [0i32; 8];
-        for k in 0..8 {
-            x0[k] = ceil_i32(lo.0[k]);
-            x1[k] = floor_i32(hi.0[k]);
-        }
-        RowSpans {
-            dy,
-            disc: disc.0,
-            x0,
-            x1,
-        }
+    let blocks = ((x1 - x0) as usize) / SPLAT_LANES + 1;
+    let dx0 = x0 as f32 - cx;
+    let mut off = [0.0f32; 8];
+    for (k, o) in off.iter_mut().enumerate() {
+        *o = k as f32;
     }
-}
-
-/// Adds the splat's values to the pixels x0 ..= x1 of row y (dy = y − c_y).
-#[inline(always)]
-fn row_splat(
-    acc: &mut Accumulator,
-    (y, dy): (i32, f32),
-    (x0, x1): (i32, i32),
-    cx: f32,
-    (tx, ty, nx, ny): (f32, f32, f32, f32),
-    (inv_h2, inv_s2): (f32, f32),
-    weight: f32,
-) {
-    let row = (y - acc.y0) as usize * acc.stride;
-    let len = (x1 - x0 + 1) as usize;
-    let padded = len.div_ceil(SPLAT_LANES) * SPLAT_LANES;
-    let start = row + x0 as usize;
-    let out = &mut acc.values[start..start + padded];
-    let (uy, vy) = (dy * ty, dy * ny);
-    let dx = x0 as f32 - cx;
-    // Every pixel of the span lies inside the ellipse, where φ ≥ 0; one
-    // that rounding puts just outside gets φ = 0, and so do the padding
-    // pixels past the span's end (r ≥ 1 there): they add exactly 0.
-    let span = SpanTerms {
-        weight,
-        t: (tx, nx),
-        at_x0: (uy, vy),
-        inv: (inv_h2, inv_s2),
-    };
-    let (eights, fours) = out.split_at_mut(padded / 8 * 8);
-    for (block, values) in eights.chunks_exact_mut(8).enumerate() {
-        // Lanes 0–3 and 4–7 are two blocks of SPLAT_LANES: each lane's
-        // offset is taken as (dx + 4·block) + k, as it always was.
-        let (b0, b1) = (
-            dx + (2 * block * SPLAT_LANES) as f32,
-            dx + ((2 * block + 1) * SPLAT_LANES) as f32,
-        );
-        let off = Lanes([b0, b0, b0, b0, b1, b1, b1, b1])
-            + Lanes([0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0]);
-        (Lanes::<8>::load(values) + span.add(off)).store(values);
-    }
-    if !fours.is_empty() {
-        let b = dx + ((padded / 8 * 2) * SPLAT_LANES) as f32;
-        let off = Lanes::splat(b) + Lanes([0.0, 1.0, 2.0, 3.0]);
-        (Lanes::<4>::load(fours) + span.add(off)).store(fours);
-    }
-}
-
-/// What a splat adds along one row of its ellipse.
-struct SpanTerms {
-    weight: f32,
-    /// (t_x, n_x): how u and v grow with x.
-    t: (f32, f32),
-    /// (u, v) at x offset 0 of the row.
-    at_x0: (f32, f32),
-    /// (1/h², 1/s²).
-    inv: (f32, f32),
-}
-
-impl SpanTerms {
-    /// weight · L_i of eq. (3) at the x offsets `dx` (relative to c_i).
-    #[inline(always)]
-    fn add<const N: usize>(&self, dx: Lanes<N>) -> Lanes<N> {
-        let (tx, nx) = (Lanes::splat(self.t.0), Lanes::splat(self.t.1));
-        let u = dx * tx + Lanes::splat(self.at_x0.0);
-        let v = dx * nx + Lanes::splat(self.at_x0.1);
-        let (inv_h2, inv_s2) = (Lanes::splat(self.inv.0), Lanes::splat(self.inv.1));
-        let r2 = u * u * inv_h2 + v * v * inv_s2;
-        let phi = r2.sqrt().map(phi);
-        Lanes::splat(self.weight) * phi * (Lanes::splat(1.0) - v * v * inv_h2) // eq. (3)
+    let off = Lanes(off);
+    let (tx_l, nx_l) = (Lanes::splat(tx), Lanes::splat(nx));
+    let (ih2, is2) = (Lanes::splat(inv_h2), Lanes::splat(inv_s2));
+    let w = Lanes::splat(weight);
+    for y in y0..=y1 {
+        let dy = y as f32 - cy;
+        let (uy, vy) = (Lanes::splat(dy * ty), Lanes::splat(dy * ny));
+        let start = (y - acc.y0) as usize * acc.stride + x0 as usize;
+        let out = &mut acc.values[start..start + 8 * blocks];
+        for (block, values) in out.chunks_exact_mut(8).enumerate() {
+            let dx = Lanes::splat(dx0 + (8 * block) as f32) + off;
+            let u = dx * tx_l + uy;
+            let v = dx * nx_l + vy;
+            let vv = v * v;
+            let r2 = u * u * ih2 + vv * is2;
+            let phi = r2.sqrt().map(phi);
+            let add = w * phi * (Lanes::splat(1.0) - vv * ih2); // eq. (3)
+            (Lanes::<8>::load(values) + add).store(values);
+        }
     }
 }
 
@@ -306,7 +191,7 @@ mod tests {
     }
 
     #[test]
-    fn padded_spans_equal_eq_3_everywhere() {
+    fn splats_over_their_bounding_box_equal_eq_3_everywhere() {
         let (w, h) = (23usize, 23usize);
         for (k, angle) in [0.0f32, 0.4, 1.1, 2.0, 2.9].into_iter().enumerate() {
             let fit = LineFit {
@@ -315,7 +200,7 @@ mod tests {
                 centre: [0.3 * k as f32 - 0.5, 0.25],
                 short_radius: 1.5 + 0.4 * k as f32,
             };
-            // Near the right edge, so padding runs past the last column.
+            // Near the right edge, so the last block runs past the last column.
             let (px, py) = (17, 11);
             let at = splat_alone((w, h), (px, py), &fit, 7.0, 0.5);
             for y in 0..h {
