@@ -539,7 +539,7 @@ fn compress_chunks(raw: &[u8]) -> Vec<Vec<u8>> {
     }
     pieces
         .par_iter()
-        .map(|p| miniz_oxide::deflate::compress_to_vec_zlib(p, 1))
+        .map(|p| miniz_oxide::deflate::compress_to_vec_zlib(p, 2))
         .collect()
 }
 
