@@ -14,27 +14,8 @@
 //! distance. Pixel (i, j) covers [i, i+1]×[j, j+1]; y grows downwards.
 
 use super::load::TriMesh;
+use super::vec3::{cross, dot, sub, unit};
 use serde::Serialize;
-
-type V3 = [f64; 3];
-
-fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-fn unit(a: V3) -> V3 {
-    let l = dot(a, a).sqrt();
-    [a[0] / l, a[1] / l, a[2] / l]
-}
 
 /// What the user chooses about the view. Serialised by the command line's
 /// names: `view` [AZ, EL], `fov`, `ortho`, `size` [W, H].

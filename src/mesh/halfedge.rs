@@ -109,28 +109,8 @@ impl HalfEdgeMesh {
         let nv = mesh.positions.len();
         let tris = &mesh.triangles;
         let nh = tris.len() * 3;
-        let ends = |h: usize| {
-            let t = tris[h / 3];
-            (t[h % 3], t[(h + 1) % 3])
-        };
-        // Counting sort of half-edges by min vertex.
-        let mut start = vec![0u32; nv + 1];
-        for h in 0..nh {
-            let (a, b) = ends(h);
-            start[a.min(b) as usize + 1] += 1;
-        }
-        for v in 0..nv {
-            start[v + 1] += start[v];
-        }
-        let mut fill = start.clone();
-        let mut bucket = vec![0u32; nh];
-        for h in 0..nh {
-            let (a, b) = ends(h);
-            let m = a.min(b) as usize;
-            bucket[fill[m] as usize] = h as u32;
-            fill[m] += 1;
-        }
-        drop(fill);
+        let ends = |h: usize| half_edge_ends(tris, h);
+        let (start, bucket) = half_edges_by_min_vertex(nv, tris);
         // Group each bucket by max vertex; buckets are independent.
         let groups: Vec<Grouped> = (0..nv)
             .into_par_iter()
@@ -266,6 +246,39 @@ impl Grouped {
             });
         }
     }
+}
+
+/// The vertices half-edge `h` runs between: corner `h % 3` of triangle
+/// `h / 3` to the next corner.
+pub(super) fn half_edge_ends(triangles: &[[u32; 3]], h: usize) -> (u32, u32) {
+    let t = triangles[h / 3];
+    (t[h % 3], t[(h + 1) % 3])
+}
+
+/// The half-edges of `triangles` bucketed by their smaller vertex, in O(n)
+/// (a counting sort): `bucket[start[v]..start[v + 1]]` holds those of
+/// vertex v, in increasing order.
+pub(super) fn half_edges_by_min_vertex(nv: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
+    let nh = triangles.len() * 3;
+    let min_vertex = |h: usize| {
+        let (a, b) = half_edge_ends(triangles, h);
+        a.min(b) as usize
+    };
+    let mut start = vec![0u32; nv + 1];
+    for h in 0..nh {
+        start[min_vertex(h) + 1] += 1;
+    }
+    for v in 0..nv {
+        start[v + 1] += start[v];
+    }
+    let mut fill = start.clone();
+    let mut bucket = vec![0u32; nh];
+    for h in 0..nh {
+        let m = min_vertex(h);
+        bucket[fill[m] as usize] = h as u32;
+        fill[m] += 1;
+    }
+    (start, bucket)
 }
 
 /// Vertex → neighbour lists from the edge list (parallel edges of a split

@@ -43,6 +43,7 @@ pub mod tensor;
 pub mod threshold;
 pub mod trimesh;
 pub mod units;
+pub mod vec3;
 pub mod visibility;
 pub mod weight;
 pub mod zbuffer;

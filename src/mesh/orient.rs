@@ -15,6 +15,8 @@
 //! (a Möbius band) keeps the first turn found at each triangle, and its
 //! one disagreeing edge stays inconsistent ([`super::halfedge`] counts it).
 
+use super::halfedge::{half_edge_ends, half_edges_by_min_vertex};
+
 /// Turns over the triangles of `triangles` (indexing `nv` vertices) that
 /// disagree with the orientation of their connected sheet, by swapping
 /// their last two corners. Returns how many were turned.
@@ -80,30 +82,12 @@ pub fn orient(nv: usize, triangles: &mut [[u32; 3]]) -> usize {
 
 /// (triangle, triangle, runs the edge the same way) for every edge exactly
 /// two triangles share. Half-edges are bucketed by their smaller vertex (a
-/// counting sort) and each bucket grouped by the larger, as in
-/// [`super::halfedge`].
+/// counting sort, [`half_edges_by_min_vertex`]) and each bucket grouped by
+/// the larger, as in [`super::halfedge`].
 fn links(nv: usize, triangles: &[[u32; 3]]) -> Vec<(u32, u32, bool)> {
     let nh = triangles.len() * 3;
-    let ends = |h: usize| {
-        let t = triangles[h / 3];
-        (t[h % 3], t[(h + 1) % 3])
-    };
-    let mut start = vec![0u32; nv + 1];
-    for h in 0..nh {
-        let (a, b) = ends(h);
-        start[a.min(b) as usize + 1] += 1;
-    }
-    for v in 0..nv {
-        start[v + 1] += start[v];
-    }
-    let mut fill = start.clone();
-    let mut bucket = vec![0u32; nh];
-    for h in 0..nh {
-        let (a, b) = ends(h);
-        let m = a.min(b) as usize;
-        bucket[fill[m] as usize] = h as u32;
-        fill[m] += 1;
-    }
+    let ends = |h: usize| half_edge_ends(triangles, h);
+    let (start, bucket) = half_edges_by_min_vertex(nv, triangles);
     let mut out = Vec::with_capacity(nh / 2);
     let mut group: Vec<(u32, u32)> = Vec::new();
     for v in 0..nv {

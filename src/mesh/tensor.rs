@@ -29,6 +29,7 @@
 use super::halfedge::HalfEdgeMesh;
 use super::smooth;
 use super::trimesh::TriMesh;
+use super::vec3::{cross, dot, scale, sub, unit_or_zero, V3};
 use rayon::prelude::*;
 
 /// Principal curvatures and directions of every vertex.
@@ -46,37 +47,6 @@ pub struct Tensors {
     pub area: Vec<f32>,
 }
 
-type V3 = [f64; 3];
-
-fn d3(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn x3(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn s3(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn k3(k: f64, a: V3) -> V3 {
-    a.map(|x| k * x)
-}
-
-fn n3(a: V3) -> V3 {
-    let l = d3(a, a).sqrt();
-    if l > 0.0 {
-        k3(1.0 / l, a)
-    } else {
-        [0.0; 3]
-    }
-}
-
 /// The frame (u, v, n) of a vertex with unit normal `n` (step 1).
 fn vertex_frame(n: V3) -> (V3, V3) {
     let a = n.map(f64::abs);
@@ -87,22 +57,25 @@ fn vertex_frame(n: V3) -> (V3, V3) {
     } else {
         [0.0, 0.0, 1.0]
     };
-    let u = n3(x3(axis, n));
-    (u, x3(n, u))
+    let u = unit_or_zero(cross(axis, n));
+    (u, cross(n, u))
 }
 
 /// Rotates the frame (u, v) about u × v so that its normal becomes
 /// `new_n` (Rusinkiewicz §4: the smallest rotation taking one normal to
 /// the other).
 fn rotate_frame(u: V3, v: V3, new_n: V3) -> (V3, V3) {
-    let old_n = x3(u, v);
-    let c = d3(old_n, new_n);
+    let old_n = cross(u, v);
+    let c = dot(old_n, new_n);
     if c <= -1.0 + 1e-12 {
-        return (k3(-1.0, u), k3(-1.0, v));
+        return (scale(-1.0, u), scale(-1.0, v));
     }
-    let perp = s3(new_n, k3(c, old_n));
-    let dperp = k3(1.0 / (1.0 + c), [0, 1, 2].map(|i| old_n[i] + new_n[i]));
-    (s3(u, k3(d3(perp, u), dperp)), s3(v, k3(d3(perp, v), dperp)))
+    let perp = sub(new_n, scale(c, old_n));
+    let dperp = scale(1.0 / (1.0 + c), [0, 1, 2].map(|i| old_n[i] + new_n[i]));
+    (
+        sub(u, scale(dot(perp, u), dperp)),
+        sub(v, scale(dot(perp, v), dperp)),
+    )
 }
 
 /// II_f = (e, f, g) of one face by least squares (step 2), in the frame
@@ -112,10 +85,10 @@ fn face_tensor(p: [V3; 3], n: [V3; 3], uf: V3, vf: V3) -> Option<[f64; 3]> {
     let mut b = [0.0; 3];
     for i in 0..3 {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-        let e = s3(p[k], p[j]);
-        let dn = s3(n[k], n[j]);
-        let (eu, ev) = (d3(e, uf), d3(e, vf));
-        let (nu, nv) = (d3(dn, uf), d3(dn, vf));
+        let e = sub(p[k], p[j]);
+        let dn = sub(n[k], n[j]);
+        let (eu, ev) = (dot(e, uf), dot(e, vf));
+        let (nu, nv) = (dot(dn, uf), dot(dn, vf));
         m00 += eu * eu;
         m01 += eu * ev;
         m11 += eu * eu + ev * ev;
@@ -139,17 +112,17 @@ fn face_tensor(p: [V3; 3], n: [V3; 3], uf: V3, vf: V3) -> Option<[f64; 3]> {
 
 /// Mixed Voronoi areas of the three corners (Meyer et al. 2003, Fig. 4).
 fn corner_areas(p: [V3; 3]) -> [f64; 3] {
-    let twice = d3(
-        x3(s3(p[1], p[0]), s3(p[2], p[0])),
-        x3(s3(p[1], p[0]), s3(p[2], p[0])),
+    let twice = dot(
+        cross(sub(p[1], p[0]), sub(p[2], p[0])),
+        cross(sub(p[1], p[0]), sub(p[2], p[0])),
     )
     .sqrt();
     let area = 0.5 * twice;
     let mut cot = [0.0; 3];
     for (i, c) in cot.iter_mut().enumerate() {
-        let a = s3(p[(i + 1) % 3], p[i]);
-        let b = s3(p[(i + 2) % 3], p[i]);
-        let dt = d3(a, b);
+        let a = sub(p[(i + 1) % 3], p[i]);
+        let b = sub(p[(i + 2) % 3], p[i]);
+        let dt = dot(a, b);
         if dt < 0.0 {
             let mut w = [0.25 * area; 3];
             w[i] = 0.5 * area;
@@ -160,8 +133,8 @@ fn corner_areas(p: [V3; 3]) -> [f64; 3] {
     // Corner i: ⅛ (|p_i p_j|² cot ∠k + |p_i p_k|² cot ∠j).
     [0, 1, 2].map(|i| {
         let (j, k) = ((i + 1) % 3, (i + 2) % 3);
-        let lij = d3(s3(p[j], p[i]), s3(p[j], p[i]));
-        let lik = d3(s3(p[k], p[i]), s3(p[k], p[i]));
+        let lij = dot(sub(p[j], p[i]), sub(p[j], p[i]));
+        let lik = dot(sub(p[k], p[i]), sub(p[k], p[i]));
         0.125 * (lij * cot[k] + lik * cot[j])
     })
 }
@@ -191,19 +164,19 @@ fn vertex_tensors(mesh: &TriMesh, frames: &[(V3, V3, V3)]) -> (Vec<[f64; 3]>, Ve
         .map(|t| {
             let p = t.map(|v| mesh.positions[v as usize].map(f64::from));
             let n = t.map(|v| frames[v as usize].2);
-            let nf = n3(x3(s3(p[1], p[0]), s3(p[2], p[0])));
-            let uf = n3(s3(p[1], p[0]));
-            if d3(nf, nf) == 0.0 || d3(uf, uf) == 0.0 {
+            let nf = unit_or_zero(cross(sub(p[1], p[0]), sub(p[2], p[0])));
+            let uf = unit_or_zero(sub(p[1], p[0]));
+            if dot(nf, nf) == 0.0 || dot(uf, uf) == 0.0 {
                 return None;
             }
-            let vf = x3(nf, uf);
+            let vf = cross(nf, uf);
             let [e, f, g] = face_tensor(p, n, uf, vf)?;
             let w = corner_areas(p);
             Some([0, 1, 2].map(|c| {
                 let (u0, v0, _) = frames[t[c] as usize];
                 let (up, vp) = rotate_frame(u0, v0, nf);
-                let (u1, v1) = (d3(up, uf), d3(up, vf));
-                let (u2, v2) = (d3(vp, uf), d3(vp, vf));
+                let (u1, v1) = (dot(up, uf), dot(up, vf));
+                let (u2, v2) = (dot(vp, uf), dot(vp, vf));
                 [
                     w[c] * (e * u1 * u1 + 2.0 * f * u1 * v1 + g * v1 * v1),
                     w[c] * (e * u1 * u2 + f * (u1 * v2 + u2 * v1) + g * v1 * v2),
@@ -272,7 +245,7 @@ pub fn principal(mesh: &TriMesh, he: &HalfEdgeMesh, smoothing: usize) -> Tensors
                         m[1] * a[0] + m[3] * a[1] + m[4] * a[2],
                         m[2] * a[0] + m[4] * a[1] + m[5] * a[2],
                     ];
-                    d3(ma, b)
+                    dot(ma, b)
                 };
                 [q(u, u), q(u, v), q(v, v)]
             })

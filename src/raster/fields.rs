@@ -140,9 +140,7 @@ pub fn compute_bands_on(
 ) -> Vec<Band> {
     let (w, h) = (grad.width, grad.height);
     let kernels = Kernels::new(params.small_kernel, params.large_kernel, w);
-    // The index offsets depend only on the padded row length, the same for
-    // every band.
-    let offsets = PaddedGradient::new(grad, &kernels, 0..0).offsets(&kernels);
+    let offsets = PaddedGradient::offsets(w, &kernels);
     let bands: Vec<usize> = (0..h.div_ceil(BAND_ROWS)).collect();
     let setup = BandSetup {
         grad,

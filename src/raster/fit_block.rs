@@ -40,9 +40,7 @@ impl PaddedGradient {
     /// enough for `kernels`.
     pub fn new(grad: &Gradient, kernels: &Kernels, rows: std::ops::Range<usize>) -> PaddedGradient {
         let pad = kernels.reach_pixels();
-        // The right frame also holds the lanes of a last block that run
-        // past the image's width.
-        let stride = grad.width + 2 * pad + LANES;
+        let stride = Self::stride(grad.width, kernels);
         let count = rows.len() + 2 * pad;
         let mut mag = vec![0.0f32; stride * count];
         let mut dir_x = vec![0.0f32; stride * count];
@@ -76,11 +74,20 @@ impl PaddedGradient {
         (y + self.pad - self.first_row) * self.stride + x + self.pad
     }
 
-    /// The kernel's offsets as index offsets in the padded planes.
-    pub fn offsets(&self, kernels: &Kernels) -> Vec<isize> {
+    /// The padded row length for an image `width` pixels wide: the frame
+    /// on both sides, and on the right the lanes of a last block that run
+    /// past the image's width.
+    fn stride(width: usize, kernels: &Kernels) -> usize {
+        width + 2 * kernels.reach_pixels() + LANES
+    }
+
+    /// The kernel's offsets as index offsets in the padded planes of an
+    /// image `width` pixels wide (the same for every band).
+    pub fn offsets(width: usize, kernels: &Kernels) -> Vec<isize> {
+        let stride = Self::stride(width, kernels) as isize;
         kernels
             .offsets()
-            .map(|[dx, dy]| dy as isize * self.stride as isize + dx as isize)
+            .map(|[dx, dy]| dy as isize * stride + dx as isize)
             .collect()
     }
 
@@ -231,7 +238,7 @@ mod tests {
             PaddedGradient::new(&g, &kernels, 0..h / 2),
             PaddedGradient::new(&g, &kernels, h / 2..h),
         ];
-        let offsets = bands[0].offsets(&kernels);
+        let offsets = PaddedGradient::offsets(w, &kernels);
         let mut scratch = BlockScratch::default();
         let mut single = FitScratch::default();
         let mut fitted = 0;

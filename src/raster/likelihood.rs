@@ -64,8 +64,9 @@ pub struct Accumulator<'a> {
     pub values: &'a mut [f32],
     /// Image width.
     pub width: usize,
-    /// Values per row: at least `width + SPLAT_LANES − 1`, so that a padded
-    /// span never runs into the next row. The extra columns are scratch.
+    /// Values per row: at least `width + SPLAT_LANES − 1`, so that a splat's
+    /// last block never runs into the next row. The extra columns are
+    /// scratch.
     pub stride: usize,
     /// First image row held.
     pub y0: i32,
