@@ -1,4 +1,4 @@
-//! The PDF passes `qpdf --check`, has one optional content group per layer,
+//! The PDF passes `qpdf --check` and defines every graphics state it uses, has one optional content group per layer,
 //! renders with `pdftoppm` like resvg renders the SVG, has the asked-for
 //! physical size, and writes black as K only with `--cmyk`.
 
@@ -45,6 +45,21 @@ fn render_pdf(pdftoppm: &std::path::Path, pdf: &std::path::Path) -> image::RgbIm
     image::open(prefix.with_extension("png")).unwrap().to_rgb8()
 }
 
+/// `pdf` as qpdf's QDF text: streams uncompressed, one object at a time.
+fn uncompressed(qpdf: &std::path::Path, pdf: &std::path::Path) -> String {
+    let q = pdf.with_extension("qdf.pdf");
+    run(
+        qpdf,
+        &[
+            "--qdf",
+            "--object-streams=disable",
+            pdf.to_str().unwrap(),
+            q.to_str().unwrap(),
+        ],
+    );
+    String::from_utf8_lossy(&std::fs::read(&q).unwrap()).into_owned()
+}
+
 #[test]
 fn every_preset_passes_qpdf_check() {
     let Some(qpdf) = tool("qpdf") else { return };
@@ -63,6 +78,18 @@ fn every_preset_passes_qpdf_check() {
                 out.contains("No syntax or stream encoding errors"),
                 "{what} {style}: {out}"
             );
+            // qpdf does not check that each graphics state the content
+            // names is in the page's resources; pdftoppm then warns and
+            // draws the stroke opaque.
+            let text = uncompressed(&qpdf, &p);
+            for name in text.lines().filter_map(|l| l.strip_suffix(" gs")) {
+                let entry = format!("{name} ");
+                assert!(
+                    text.lines()
+                        .any(|l| l.trim_start().starts_with(&entry) && l.ends_with(" 0 R")),
+                    "{what} {style}: graphics state {name} is used but not defined"
+                );
+            }
         }
     }
 }

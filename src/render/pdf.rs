@@ -224,6 +224,13 @@ pub fn write(
         .flatten()
         .map(|m| alpha_index(m.opacity * texture))
         .collect();
+    // The centre lines' opacities, without the texture factor (as in the SVG).
+    alphas.extend(
+        marks
+            .iter()
+            .filter_map(|ms| ms.first())
+            .map(|m| alpha_index(m.opacity)),
+    );
     alphas.insert(255);
 
     // The bytes of every outline (and centre line) are written in parallel;
