@@ -119,11 +119,38 @@ fn draw_path(content: &mut Content, path: &BezPath) {
     }
 }
 
-/// A canvas coordinate rounded to 1/1000 px, as the SVG writes it, so that
-/// the shortest form pdf-writer prints is short: the content stream is a
-/// third smaller and compresses faster than with every f32 digit.
+/// User-space units per canvas pixel inside the layers of paths (see
+/// [`begin_paths`]): there a coordinate is a whole number of thousandths of
+/// a pixel, the precision the SVG writes. pdf-writer prints a whole number
+/// with itoa, with no decimal point, so the content stream is a seventh
+/// shorter than with decimals and is written and compressed faster.
+const UNITS_PER_PX: f64 = 1000.0;
+
+/// A canvas coordinate in whole thousandths of a pixel, kept within
+/// ±2·10⁹ so that it stays an integer operand (PDF's integer limit is
+/// ±2³¹) even for a wild curve.
 fn coord(v: f64) -> f32 {
-    ((v * 1000.0).round() / 1000.0) as f32
+    (v * UNITS_PER_PX).round().clamp(-2e9, 2e9) as f32
+}
+
+/// A canvas length (a line width) in the units of [`coord`].
+fn length(v: f64) -> f32 {
+    (v * UNITS_PER_PX) as f32
+}
+
+/// Opens a layer of paths: saves the graphics state and scales user space
+/// to thousandths of a canvas pixel ([`UNITS_PER_PX`]); [`end_paths`]
+/// restores it, so that the layers outside (paper, source) keep canvas
+/// pixels.
+fn begin_paths(content: &mut Content) {
+    let s = (1.0 / UNITS_PER_PX) as f32;
+    content.save_state();
+    content.transform([s, 0.0, 0.0, s, 0.0, 0.0]);
+}
+
+/// Closes what [`begin_paths`] opened.
+fn end_paths(content: &mut Content) {
+    content.restore_state();
 }
 
 /// The layers, in SVG order ([`Layer::ALL`]; `hidden` only where there are
@@ -265,7 +292,7 @@ pub fn write(
             ops(|c| {
                 c.set_parameters(Name(alpha_name(alpha_index(m.opacity)).as_bytes()));
                 colours.stroke(c, m.colour);
-                c.set_line_width(m.width as f32);
+                c.set_line_width(length(m.width));
                 draw_path(c, &st.curve);
                 c.stroke();
             })
@@ -277,9 +304,13 @@ pub fn write(
     });
     let source = source_rgb(drawing);
     for (i, layer) in layer_list.iter().enumerate() {
+        let of_paths = matches!(layer, Layer::Lines | Layer::Hidden | Layer::Centerlines);
         raw.extend(ops(|c| {
             c.begin_marked_content_with_properties(Name(b"OC"))
                 .properties_named(Name(format!("oc{i}").as_bytes()));
+            if of_paths {
+                begin_paths(c);
+            }
         }));
         if !subs[i].is_empty() {
             let parts = parts.unwrap_or_else(|| unreachable!("sub-layers come from parts"));
@@ -312,6 +343,9 @@ pub fn write(
                 }));
             }
             raw.extend(ops(|c| {
+                if of_paths {
+                    end_paths(c);
+                }
                 c.end_marked_content();
             }));
             continue;
@@ -375,6 +409,9 @@ pub fn write(
             _ => {}
         }
         raw.extend(ops(|c| {
+            if of_paths {
+                end_paths(c);
+            }
             c.end_marked_content();
         }));
     }
@@ -479,7 +516,7 @@ pub fn write(
         } else {
             rgb.clone()
         };
-        let data = miniz_oxide::deflate::compress_to_vec_zlib(&pixels, 1);
+        let data = zlib(&pixels, 1);
         let mut img = pdf.image_xobject(image_id, &data);
         img.filter(Filter::FlateDecode);
         img.width(*w as i32).height(*h as i32).bits_per_component(8);
@@ -490,7 +527,7 @@ pub fn write(
         }
     }
     if let Some((texture, shade)) = grain {
-        let data = miniz_oxide::deflate::compress_to_vec_zlib(&texture.data, 6);
+        let data = zlib(&texture.data, 6);
         let mut img = pdf.image_xobject(grain_image_id, &data);
         img.filter(Filter::FlateDecode);
         img.width(texture.width as i32)
@@ -544,10 +581,24 @@ fn compress_chunks(raw: &[u8]) -> Vec<Vec<u8>> {
     if pieces.is_empty() {
         pieces.push(raw);
     }
-    pieces
-        .par_iter()
-        .map(|p| miniz_oxide::deflate::compress_to_vec_zlib(p, 2))
-        .collect()
+    pieces.par_iter().map(|p| zlib(p, 1)).collect()
+}
+
+/// `data` as a zlib stream (FlateDecode) at libdeflate's `level` (1–12).
+/// libdeflate, not a pure-Rust deflate: at level 1 it compresses these
+/// content streams twice as fast as miniz_oxide at its level 2, and 5 %
+/// smaller (BENCHMARKS.md, "CPU speed"). Its output depends only on the
+/// input, the level and the library version, not on the CPU.
+fn zlib(data: &[u8], level: i32) -> Vec<u8> {
+    let level = libdeflater::CompressionLvl::new(level)
+        .unwrap_or_else(|_| unreachable!("levels here are 1 to 12"));
+    let mut compressor = libdeflater::Compressor::new(level);
+    let mut out = vec![0; compressor.zlib_compress_bound(data.len())];
+    let n = compressor
+        .zlib_compress(data, &mut out)
+        .unwrap_or_else(|_| unreachable!("the buffer holds the bound"));
+    out.truncate(n);
+    out
 }
 
 /// The part groups of each layer in `layer_list`: (part, name) for every
@@ -643,7 +694,7 @@ fn pens(content: &mut Content, plan: &Plan, colours: Colours) {
     content.set_parameters(Name(alpha_name(255).as_bytes()));
     for pen in &plan.pens {
         colours.stroke(content, pen.colour);
-        content.set_line_width(pen.width as f32);
+        content.set_line_width(length(pen.width));
         for path in &pen.paths {
             draw_path(content, &path.curve);
             content.stroke();
@@ -675,12 +726,17 @@ mod tests {
         let text = String::from_utf8(content.finish().to_vec()).unwrap();
         // The cubic of a quadratic has its controls 2/3 of the way to the
         // quadratic's control from each end.
-        assert!(text.contains("2 4 4 4 6 0 c"), "{text}");
+        assert!(text.contains("2000 4000 4000 4000 6000 0 c"), "{text}");
     }
 
     #[test]
-    fn coordinates_keep_three_decimals() {
-        assert_eq!(coord(1.23456), 1.235);
+    fn coordinates_are_whole_thousandths_of_a_pixel() {
+        assert_eq!(coord(1.23456), 1235.0);
         assert_eq!(coord(-0.0004), 0.0);
+        assert_eq!(coord(1e12), 2e9);
+        let mut content = Content::new();
+        content.move_to(coord(512.3456), coord(-3.0));
+        let text = String::from_utf8(content.finish().to_vec()).unwrap();
+        assert_eq!(text, "512346 -3000 m");
     }
 }
