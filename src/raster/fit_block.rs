@@ -159,11 +159,23 @@ fn accumulate(
     (offsets, terms, weights): (&[isize], &[[f32; 6]], &mut [F32x8]),
     m: &mut [F32x8; 6],
 ) {
+    // The kernel's square around the block in each plane, and every offset
+    // clamped into it (a no-op: the frame holds the whole kernel), so that
+    // the compiler sees each load in bounds and checks only the windows.
+    let reach = grad.pad * grad.stride + grad.pad;
+    let span = 2 * reach;
+    let first = centre - reach;
+    let window = first..first + span + LANES;
+    let (mag, dir_x, dir_y) = (
+        &grad.mag[window.clone()],
+        &grad.dir_x[window.clone()],
+        &grad.dir_y[window],
+    );
     for ((&off, t), wk) in offsets.iter().zip(terms).zip(weights) {
-        let at = centre.wrapping_add_signed(off);
-        let gm = PaddedGradient::lanes(&grad.mag, at);
-        let gx = PaddedGradient::lanes(&grad.dir_x, at);
-        let gy = PaddedGradient::lanes(&grad.dir_y, at);
+        let at = reach.wrapping_add_signed(off).min(span);
+        let gm = PaddedGradient::lanes(mag, at);
+        let gx = PaddedGradient::lanes(dir_x, at);
+        let gy = PaddedGradient::lanes(dir_y, at);
         let w = gm * (ux * gx + uy * gy).max_zero(); // eq. (2)
         *wk = w;
         for (mq, &tq) in m.iter_mut().zip(t) {
