@@ -74,7 +74,9 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
         .map(|i| ridges.is_ridge[i] && likelihood[i] > params.floor)
         .collect();
     let mut seeds: Vec<usize> = (0..n).filter(|&i| usable[i]).collect();
-    seeds.sort_by(|&a, &b| likelihood[b].total_cmp(&likelihood[a]).then(a.cmp(&b)));
+    // No two seeds compare equal (ties go by index), so the unstable sort
+    // gives the one order there is.
+    seeds.sort_unstable_by(|&a, &b| likelihood[b].total_cmp(&likelihood[a]).then(a.cmp(&b)));
     let open = (0..n)
         .map(|i| {
             if usable[i] {
