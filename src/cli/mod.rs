@@ -14,7 +14,6 @@ macro_rules! overlay_given {
 
 pub mod edit;
 pub mod guide;
-pub mod heap;
 pub mod help;
 pub mod image;
 pub mod mesh;
@@ -81,7 +80,6 @@ const EDIT_EXAMPLES: &str = "Examples:
 /// Parses the arguments, runs the command and returns the exit code:
 /// 0 on success, 1 on a failure while working, 2 on bad usage or input.
 pub fn main() -> ExitCode {
-    heap::tune();
     quiet_headless_vulkan();
     let parsed = help::with_defaults(Cli::command())
         .try_get_matches()
