@@ -12,7 +12,7 @@
 //! pixels of one edge agree, as eq. (2) needs.
 
 use super::eight_bit;
-use super::gradient::{from_vectors, norm, sobel, sobel_vector, Gradient};
+use super::gradient::{from_rows, norm, plane_rows, sobel, sobel_row, Gradient};
 use super::load::luminance;
 use image::DynamicImage;
 use rayon::prelude::*;
@@ -164,22 +164,29 @@ pub fn lab_of_linear([r, g, b]: [f32; 3]) -> [f32; 3] {
 /// The colour gradient of three planes (see the module), magnitudes
 /// normalised by their maximum like [`super::gradient::sobel`].
 pub fn colour_gradient(planes: &[Vec<f32>; 3], width: usize, height: usize) -> Gradient {
-    let per_channel: Vec<Vec<[f32; 2]>> = planes
-        .iter()
-        .map(|p| sobel_vector(p, width, height))
-        .collect();
-    let raw: Vec<[f32; 2]> = (0..width * height)
-        .into_par_iter()
-        .map(|i| {
-            let g = [per_channel[0][i], per_channel[1][i], per_channel[2][i]];
-            tensor_gradient(&g)
-        })
-        .collect();
-    from_vectors(&raw, width, height)
+    for p in planes {
+        assert_eq!(p.len(), width * height);
+    }
+    // Each row: the three channels' Sobel rows, then their tensor gradient.
+    from_rows(
+        width,
+        height,
+        || [(); 3].map(|_| vec![[0.0f32; 2]; width]),
+        #[inline(always)]
+        |y, channels, raw| {
+            for (plane, out) in planes.iter().zip(channels.iter_mut()) {
+                sobel_row(plane_rows(plane, width, height, y), out);
+            }
+            for (x, r) in raw.iter_mut().enumerate() {
+                *r = tensor_gradient(&[channels[0][x], channels[1][x], channels[2][x]]);
+            }
+        },
+    )
 }
 
 /// √λ₁ · v of the structure tensor of the channel gradients `g`, with v
 /// pointing up the channel that changes most along it.
+#[inline(always)]
 pub fn tensor_gradient(g: &[[f32; 2]; 3]) -> [f32; 2] {
     let (mut sxx, mut sxy, mut syy) = (0.0f32, 0.0f32, 0.0f32);
     for c in g {

@@ -30,7 +30,14 @@ pub fn norm(x: f32, y: f32) -> f32 {
 /// Sobel gradient of `lum` (`width`×`height`, row-major), with the border
 /// replicated. A flat image has ĝ = 0 everywhere.
 pub fn sobel(lum: &[f32], width: usize, height: usize) -> Gradient {
-    from_vectors(&sobel_vector(lum, width, height), width, height)
+    assert_eq!(lum.len(), width * height);
+    from_rows(
+        width,
+        height,
+        || (),
+        #[inline(always)]
+        |y, _, raw| sobel_row(plane_rows(lum, width, height, y), raw),
+    )
 }
 
 /// The raw Sobel gradient vectors (divided by 8) of one plane, with the
@@ -42,13 +49,7 @@ pub fn sobel_vector(lum: &[f32], width: usize, height: usize) -> Vec<[f32; 2]> {
     raw.par_chunks_mut(width.max(1))
         .enumerate()
         .for_each(|(y, row)| {
-            let clamp = |y: isize| y.clamp(0, height as isize - 1) as usize * width;
-            let y = y as isize;
-            let rows = [
-                &lum[clamp(y - 1)..][..width],
-                &lum[clamp(y)..][..width],
-                &lum[clamp(y + 1)..][..width],
-            ];
+            let rows = plane_rows(lum, width, height, y);
             simd::run(
                 isa,
                 #[inline(always)]
@@ -58,10 +59,80 @@ pub fn sobel_vector(lum: &[f32], width: usize, height: usize) -> Vec<[f32; 2]> {
     raw
 }
 
+/// Rows y − 1, y and y + 1 of a `width`×`height` plane, the border
+/// replicated.
+pub fn plane_rows(plane: &[f32], width: usize, height: usize, y: usize) -> [&[f32]; 3] {
+    let clamp = |y: isize| y.clamp(0, height as isize - 1) as usize * width;
+    let y = y as isize;
+    [
+        &plane[clamp(y - 1)..][..width],
+        &plane[clamp(y)..][..width],
+        &plane[clamp(y + 1)..][..width],
+    ]
+}
+
+/// A gradient made row by row: `raw_row(y, scratch, out)` writes row y's
+/// raw gradient vectors into `out` (with `scratch` from `scratch()`, one per
+/// worker), and each row is split into unit directions and norms at once;
+/// the norms become magnitudes divided by their maximum. The same values
+/// as [`from_vectors`] of all the rows, without an image of raw vectors
+/// (or of each channel's) in between.
+pub fn from_rows<S>(
+    width: usize,
+    height: usize,
+    scratch: impl Fn() -> S + Sync + Send,
+    raw_row: impl Fn(usize, &mut S, &mut [[f32; 2]]) + Sync + Send,
+) -> Gradient {
+    let isa = simd::active();
+    let n = width * height;
+    let mut dir = vec![[0.0f32; 2]; n];
+    let mut mag = vec![0.0f32; n];
+    let row = width.max(1);
+    dir.par_chunks_mut(row)
+        .zip(mag.par_chunks_mut(row))
+        .enumerate()
+        .for_each_init(
+            || (scratch(), vec![[0.0f32; 2]; width]),
+            |(s, raw), (y, (dir_row, norm_row))| {
+                simd::run(
+                    isa,
+                    #[inline(always)]
+                    || {
+                        raw_row(y, s, raw);
+                        for ((d, m), g) in dir_row.iter_mut().zip(norm_row).zip(raw.iter()) {
+                            let n = norm(g[0], g[1]);
+                            *m = n;
+                            *d = unit(*g, n);
+                        }
+                    },
+                );
+            },
+        );
+    let max = mag.par_iter().copied().reduce(|| 0.0f32, f32::max);
+    let scale = if max > 0.0 { 1.0 / max } else { 0.0 };
+    mag.par_iter_mut().for_each(|m| *m *= scale);
+    Gradient {
+        width,
+        height,
+        dir,
+        mag,
+    }
+}
+
+/// `g` divided by its norm `n`; (0, 0) where `n` is 0.
+#[inline(always)]
+fn unit(g: [f32; 2], n: f32) -> [f32; 2] {
+    if n > 0.0 {
+        [g[0] / n, g[1] / n]
+    } else {
+        [0.0, 0.0]
+    }
+}
+
 /// One row of [`sobel_vector`] from the rows above, at and below it (the
 /// border replicated).
 #[inline(always)]
-fn sobel_row(rows: [&[f32]; 3], out: &mut [[f32; 2]]) {
+pub(super) fn sobel_row(rows: [&[f32]; 3], out: &mut [[f32; 2]]) {
     let width = out.len();
     let last = width - 1;
     if width < 3 {
@@ -99,13 +170,7 @@ pub fn from_vectors(raw: &[[f32; 2]], width: usize, height: usize) -> Gradient {
     let dir = raw
         .par_iter()
         .zip(&norms)
-        .map(|(g, &n)| {
-            if n > 0.0 {
-                [g[0] / n, g[1] / n]
-            } else {
-                [0.0, 0.0]
-            }
-        })
+        .map(|(g, &n)| unit(*g, n))
         .collect();
     let mag = norms.par_iter().map(|&n| n * scale).collect();
     Gradient {
