@@ -101,6 +101,11 @@ mod tests {
         let help = image.render_help().to_string();
         assert!(help.contains("[default: 0.4,0.7]"), "{help}");
         assert!(help.contains("[default: 3]") && help.contains("[default: ink]"));
+        assert!(help.contains("[default: colour]"), "{help}");
+        assert!(
+            !help.contains("] [default:"),
+            "a default written twice: {help}"
+        );
         let mesh = cmd.find_subcommand_mut("mesh").unwrap();
         let help = mesh.render_help().to_string();
         assert!(help.contains("[default: 1024x1024]"), "{help}");

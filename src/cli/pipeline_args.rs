@@ -52,12 +52,12 @@ pub struct PipelineArgs {
     pub keep_details: bool,
     /// How ridge pixels become strokes: contour (chains that each follow one
     /// contour, kept by salience ≥ T_h) or paper (§4.2 as written: one
-    /// stroke per hysteresis cluster) [default: contour].
+    /// stroke per hysteresis cluster).
     #[arg(long, value_name = "contour|paper")]
     pub linking: Option<Linking>,
     /// What the gradient is taken of: colour (CIELAB structure tensor, sees
     /// edges between colours of like brightness) or luminance (the paper's,
-    /// §4.1) [default: colour].
+    /// §4.1).
     #[arg(long, value_name = "colour|luminance")]
     pub gradient: Option<GradientKind>,
     /// Largest image accepted, in pixels.
