@@ -1,10 +1,12 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
-//! Image pipeline benches: the fields (gradient → L, f, b) and the whole
-//! drawing, on the shared photographs (skipped if they are absent).
+//! Image pipeline benches: the gradient (luminance, and the default colour
+//! one from its CIELAB planes), the fields (gradient → L, f, b), linking and
+//! the whole drawing, on the shared photographs (skipped if they are absent).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fewlines::pipeline::{backend::Backend, ImagePipeline};
+use fewlines::raster::colour::{GradientKind, Planes};
 use fewlines::raster::{fields, gradient, link, load, ImageOptions};
 use std::path::Path;
 
@@ -29,6 +31,12 @@ fn benches(c: &mut Criterion) {
         let mut group = c.benchmark_group(format!("astronaut-{side}"));
         group.sample_size(10);
         group.bench_function("gradient", |b| b.iter(|| gradient::sobel(&lum, s, s)));
+        // The default gradient: CIELAB planes, then their structure tensor.
+        group.bench_function("colour planes", |b| {
+            b.iter(|| Planes::of(&img, GradientKind::Colour))
+        });
+        let planes = Planes::of(&img, GradientKind::Colour);
+        group.bench_function("colour gradient", |b| b.iter(|| planes.gradient(s, s)));
         let grad = gradient::sobel(&lum, s, s);
         group.bench_function("fields", |b| {
             b.iter(|| fields::compute_fields(&grad, &opts.field_params()))
