@@ -138,7 +138,27 @@ pub fn srgb_linear(c: f32) -> f32 {
     }
 }
 
+/// ∛t for a positive, finite `t`: a first guess from t's bits (its
+/// exponent divided by three, within 3.3 %), then two steps of Halley's
+/// iteration in f64, rounded once to f32. On CIELAB's range of t, (216/24389,
+/// 1.01], this is the correctly rounded cube root, bit for bit what glibc's
+/// `cbrtf` gives there (checked on all 57.7 million f32 values of the range;
+/// a test below checks a sample). It is the same on every platform, has no
+/// library call or branch, and so vectorises: the CIELAB planes take half
+/// the time of `f32::cbrt` (BENCHMARKS.md, "CPU speed").
+#[inline(always)]
+pub fn cube_root(t: f32) -> f32 {
+    let x = f64::from(t);
+    let mut y = f64::from(f32::from_bits(t.to_bits() / 3 + 0x2A51_2CE3));
+    for _ in 0..2 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    y as f32
+}
+
 /// A linear sRGB colour in CIELAB (D65 white), divided by 100.
+#[inline(always)]
 pub fn lab_of_linear([r, g, b]: [f32; 3]) -> [f32; 3] {
     // sRGB primaries to XYZ, relative to the D65 white.
     let x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047;
@@ -148,7 +168,7 @@ pub fn lab_of_linear([r, g, b]: [f32; 3]) -> [f32; 3] {
         const E: f32 = 216.0 / 24389.0;
         const K: f32 = 24389.0 / 27.0;
         if t > E {
-            t.cbrt()
+            cube_root(t)
         } else {
             (K * t + 16.0) / 116.0
         }
@@ -225,6 +245,27 @@ pub fn tensor_gradient(g: &[[f32; 2]; 3]) -> [f32; 2] {
 mod tests {
     use super::*;
     use image::{Rgb, RgbImage};
+
+    #[test]
+    fn cube_roots_are_correctly_rounded_on_cielabs_range() {
+        // Every 29th f32 of (216/24389, 1.01], against f64's cube root
+        // rounded to f32 (and so, on this range, against glibc's cbrtf).
+        let low = (216.0f32 / 24389.0).to_bits() + 1;
+        let high = 1.01f32.to_bits();
+        let mut checked = 0;
+        for bits in (low..=high).step_by(29) {
+            let t = f32::from_bits(bits);
+            let want = f64::from(t).cbrt() as f32;
+            assert_eq!(cube_root(t), want, "∛{t}");
+            checked += 1;
+        }
+        assert!(checked > 1_900_000, "{checked}");
+        // Outside that range it stays close.
+        for t in [1e-30f32, 1e-3, 7.5, 1e20] {
+            let err = (f64::from(cube_root(t)) / f64::from(t).cbrt() - 1.0).abs();
+            assert!(err < 1e-6, "∛{t}: relative error {err}");
+        }
+    }
 
     #[test]
     fn white_and_black_are_the_ends_of_lightness() {

@@ -6,6 +6,7 @@
 //! planes are the same, bit for bit (a test checks it).
 
 use super::colour::{lab_of_linear, srgb_linear};
+use super::simd;
 use image::{DynamicImage, Rgba, RgbaImage};
 use rayon::prelude::*;
 use std::sync::OnceLock;
@@ -67,22 +68,37 @@ pub fn planes(image: &DynamicImage, colour: bool) -> Option<LuminanceAndLab> {
         };
         (lum, linear)
     };
-    let rows = raw.par_chunks_exact(channels);
+    // Row by row, each row a plain loop compiled for the processor's vector
+    // unit (simd::run), so that the conversions and cube roots vectorise.
+    let isa = simd::active();
+    let row = (image.width() as usize).max(1);
+    let rows = raw.par_chunks(row * channels);
     match &mut lab {
-        None => luminance
-            .par_iter_mut()
-            .zip(rows)
-            .for_each(|(l, p)| *l = pixel(p, false).0),
+        None => luminance.par_chunks_mut(row).zip(rows).for_each(|(l, p)| {
+            for (l, p) in l.iter_mut().zip(p.chunks_exact(channels)) {
+                *l = pixel(p, false).0;
+            }
+        }),
         Some([pl, pa, pb]) => luminance
-            .par_iter_mut()
-            .zip(pl.par_iter_mut())
-            .zip(pa.par_iter_mut())
-            .zip(pb.par_iter_mut())
+            .par_chunks_mut(row)
+            .zip(pl.par_chunks_mut(row))
+            .zip(pa.par_chunks_mut(row))
+            .zip(pb.par_chunks_mut(row))
             .zip(rows)
             .for_each(|((((l, ll), la), lb), p)| {
-                let (lum, linear) = pixel(p, true);
-                *l = lum;
-                [*ll, *la, *lb] = lab_of_linear(linear);
+                simd::run(
+                    isa,
+                    #[inline(always)]
+                    || {
+                        let pixels = p.chunks_exact(channels);
+                        let planes = l.iter_mut().zip(ll).zip(la).zip(lb);
+                        for ((((l, ll), la), lb), p) in planes.zip(pixels) {
+                            let (lum, linear) = pixel(p, true);
+                            *l = lum;
+                            [*ll, *la, *lb] = lab_of_linear(linear);
+                        }
+                    },
+                );
             }),
     }
     Some((luminance, lab))
