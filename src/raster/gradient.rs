@@ -40,25 +40,6 @@ pub fn sobel(lum: &[f32], width: usize, height: usize) -> Gradient {
     )
 }
 
-/// The raw Sobel gradient vectors (divided by 8) of one plane, with the
-/// border replicated.
-pub fn sobel_vector(lum: &[f32], width: usize, height: usize) -> Vec<[f32; 2]> {
-    assert_eq!(lum.len(), width * height);
-    let isa = simd::active();
-    let mut raw = vec![[0.0f32; 2]; width * height];
-    raw.par_chunks_mut(width.max(1))
-        .enumerate()
-        .for_each(|(y, row)| {
-            let rows = plane_rows(lum, width, height, y);
-            simd::run(
-                isa,
-                #[inline(always)]
-                || sobel_row(rows, row),
-            );
-        });
-    raw
-}
-
 /// Rows y − 1, y and y + 1 of a `width`×`height` plane, the border
 /// replicated.
 pub fn plane_rows(plane: &[f32], width: usize, height: usize, y: usize) -> [&[f32]; 3] {
@@ -74,9 +55,8 @@ pub fn plane_rows(plane: &[f32], width: usize, height: usize, y: usize) -> [&[f3
 /// A gradient made row by row: `raw_row(y, scratch, out)` writes row y's
 /// raw gradient vectors into `out` (with `scratch` from `scratch()`, one per
 /// worker), and each row is split into unit directions and norms at once;
-/// the norms become magnitudes divided by their maximum. The same values
-/// as [`from_vectors`] of all the rows, without an image of raw vectors
-/// (or of each channel's) in between.
+/// the norms become magnitudes divided by their maximum, so that no image
+/// of raw vectors (or of each channel's) is ever made.
 pub fn from_rows<S>(
     width: usize,
     height: usize,
@@ -129,8 +109,8 @@ fn unit(g: [f32; 2], n: f32) -> [f32; 2] {
     }
 }
 
-/// One row of [`sobel_vector`] from the rows above, at and below it (the
-/// border replicated).
+/// One row of raw Sobel vectors (divided by 8) from the rows above, at and
+/// below it (the border replicated).
 #[inline(always)]
 pub(super) fn sobel_row(rows: [&[f32]; 3], out: &mut [[f32; 2]]) {
     let width = out.len();
@@ -159,26 +139,6 @@ fn sobel_at([up, mid, down]: [&[f32]; 3], l: usize, x: usize, r: usize) -> [f32;
     let gx = (up[r] + 2.0 * mid[r] + down[r]) - (up[l] + 2.0 * mid[l] + down[l]);
     let gy = (down[l] + 2.0 * down[x] + down[r]) - (up[l] + 2.0 * up[x] + up[r]);
     [gx / 8.0, gy / 8.0]
-}
-
-/// Splits raw gradient vectors into unit directions and magnitudes
-/// normalised by their maximum.
-pub fn from_vectors(raw: &[[f32; 2]], width: usize, height: usize) -> Gradient {
-    let norms: Vec<f32> = raw.par_iter().map(|g| norm(g[0], g[1])).collect();
-    let max = norms.iter().copied().fold(0.0f32, f32::max);
-    let scale = if max > 0.0 { 1.0 / max } else { 0.0 };
-    let dir = raw
-        .par_iter()
-        .zip(&norms)
-        .map(|(g, &n)| unit(*g, n))
-        .collect();
-    let mag = norms.par_iter().map(|&n| n * scale).collect();
-    Gradient {
-        width,
-        height,
-        dir,
-        mag,
-    }
 }
 
 #[cfg(test)]
