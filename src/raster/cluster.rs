@@ -153,15 +153,32 @@ const TRACE_ACROSS_MAX: f32 = 0.75;
 
 /// The 8-neighbours of pixel `i` inside the image.
 pub fn neighbours(i: usize, w: usize, h: usize) -> impl Iterator<Item = usize> {
+    neighbour_steps(i, w, h).map(|(j, _)| j)
+}
+
+/// The offsets (dx, dy) of the 8-neighbours, in scan order (rows, then
+/// columns).
+const NEIGHBOUR_OFFSETS: [(isize, isize); 8] = [
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+    (-1, 0),
+    (1, 0),
+    (-1, 1),
+    (0, 1),
+    (1, 1),
+];
+
+/// The 8-neighbours of pixel `i` inside the image, in scan order, each with
+/// its step (dx, dy) from `i`: a caller that needs the step need not divide
+/// the neighbour's index by the width again.
+pub fn neighbour_steps(i: usize, w: usize, h: usize) -> impl Iterator<Item = (usize, [f32; 2])> {
     let (x, y) = ((i % w) as isize, (i / w) as isize);
-    (-1..=1isize)
-        .flat_map(move |dy| (-1..=1isize).map(move |dx| (dx, dy)))
-        .filter(|&(dx, dy)| dx != 0 || dy != 0)
-        .filter_map(move |(dx, dy)| {
-            let (nx, ny) = (x + dx, y + dy);
-            (nx >= 0 && ny >= 0 && nx < w as isize && ny < h as isize)
-                .then(|| ny as usize * w + nx as usize)
-        })
+    NEIGHBOUR_OFFSETS.into_iter().filter_map(move |(dx, dy)| {
+        let (nx, ny) = (x + dx, y + dy);
+        (nx >= 0 && ny >= 0 && nx < w as isize && ny < h as isize)
+            .then(|| (ny as usize * w + nx as usize, [dx as f32, dy as f32]))
+    })
 }
 
 /// If pixel `i` ends its trace (one neighbour in its component, or two that

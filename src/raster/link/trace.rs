@@ -23,7 +23,7 @@
 //! Seeds are taken in order of falling L (ties by pixel index) and the
 //! tracing is sequential, so the chains are the same on every run.
 
-use super::super::cluster::{line_pixels, neighbours};
+use super::super::cluster::{line_pixels, neighbour_steps};
 use super::super::cost::link_cost;
 use super::super::gradient::norm;
 use super::super::ridge::Ridges;
@@ -173,13 +173,10 @@ impl Tracer<'_> {
         self.owner[q] = id;
         self.open[q] = f32::NEG_INFINITY;
         let nq = self.ridges.normal[q];
-        let pq = self.pos(q);
-        for r in neighbours(q, self.ridges.width, self.ridges.height) {
+        for (r, s) in neighbour_steps(q, self.ridges.width, self.ridges.height) {
             if !self.usable[r] || self.owner[r] != FREE {
                 continue;
             }
-            let pr = self.pos(r);
-            let s = [pr[0] - pq[0], pr[1] - pq[1]];
             let across = (s[0] * nq[0] + s[1] * nq[1]).abs() / step_length(s);
             let nr = self.ridges.normal[r];
             if across > 0.9 && (nq[0] * nr[0] + nq[1] * nr[1]).abs() >= LIKE_NORMALS {
@@ -288,12 +285,12 @@ impl Tracer<'_> {
         let np = self.ridges.normal[p];
         let pp = self.pos(p);
         let mut best: Option<(f32, usize)> = None;
-        for q in neighbours(p, w, h) {
+        for (q, s) in neighbour_steps(p, w, h) {
             if !self.free(q, stop) {
                 continue;
             }
-            let pq = self.pos(q);
-            let s = [pq[0] - pp[0], pq[1] - pp[1]];
+            // Exact: pixel coordinates are whole numbers far below 2²⁴.
+            let pq = [pp[0] + s[0], pp[1] + s[1]];
             let len = step_length(s);
             let along = (s[0] * d[0] + s[1] * d[1]) / len;
             let nq = self.ridges.normal[q];
@@ -382,7 +379,8 @@ impl Tracer<'_> {
             if (np[0] * nq[0] + np[1] * nq[1]).abs() < LIKE_NORMALS {
                 continue;
             }
-            let cost = link_cost(pp, np, self.pos(q), nq); // eq. (5)
+            let pq = [pp[0] + gaps.dx[k], pp[1] + gaps.dy[k]];
+            let cost = link_cost(pp, np, pq, nq); // eq. (5)
             if cost < radius && best.is_none_or(|(c, _)| cost < c) {
                 best = Some((cost, q));
             }
