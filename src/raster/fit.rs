@@ -2,6 +2,7 @@
 //! (image paper §4.1, eqs. (1)–(2)).
 
 use super::gradient::Gradient;
+use super::simd::max_zero;
 
 /// γ: the short radius of the anisotropic kernel K'_i is γ times the
 /// weighted mean distance of the points to the fitted line (§4.1).
@@ -264,26 +265,37 @@ impl Line {
     /// weights sum to zero.
     #[inline(always)]
     pub(super) fn of_moments(m: &[f32; 6], radius: f32) -> Option<Line> {
-        let [s0, sx, sy, sxx, sxy, syy] = *m;
-        if s0 <= f32::EPSILON {
+        if m[0] <= f32::EPSILON {
             return None;
         }
+        Some(Line::of_moments_unchecked(m, radius))
+    }
+
+    /// [`Line::of_moments`] without the test of Σ w, and without a branch
+    /// (every choice is a select), so that a loop of it over eight pixels
+    /// vectorises ([`super::fit_block`]). Where Σ w ≤ ε the line means
+    /// nothing, but it is computed without fault.
+    #[inline(always)]
+    pub(super) fn of_moments_unchecked(m: &[f32; 6], radius: f32) -> Line {
+        let [s0, sx, sy, sxx, sxy, syy] = *m;
         let (mx, my) = (sx / s0, sy / s0);
-        let cxx = (sxx / s0 - mx * mx).max(0.0);
+        // max(·, 0) as a select: the same as f32::max here, where the
+        // difference is never NaN nor −0.
+        let cxx = max_zero(sxx / s0 - mx * mx);
         let cxy = sxy / s0 - mx * my;
-        let cyy = (syy / s0 - my * my).max(0.0);
+        let cyy = max_zero(syy / s0 - my * my);
         let (lambda_min, n) = smallest_eigen(cxx, cxy, cyy);
         // eq. (1): E = (1/h²) Σ w (nᵀp + d)² / Σ w, which is the smallest
         // eigenvalue of the weighted covariance over h², as the total-least-
         // squares line passes through the weighted mean.
         let error = (lambda_min / (radius * radius)).clamp(0.0, 1.0);
-        Some(Line {
+        Line {
             error,
             normal: n,
             centre: [mx, my],
             offset: n[0] * mx + n[1] * my,
             weight_sum: s0,
-        })
+        }
     }
 
     /// The fit, given `dist` = Σ w·|n·p − offset| over the kernel.
@@ -313,7 +325,8 @@ fn finish(m: &[f32; 6], radius: f32, weights: &[f32], kernels: &Kernels) -> Opti
 }
 
 /// The smaller eigenvalue of the symmetric 2×2 matrix [[a, b], [b, c]] and
-/// its unit eigenvector.
+/// its unit eigenvector. Every choice is a select of values computed either
+/// way, so that [`Line::of_moments_unchecked`] vectorises over lanes.
 #[inline(always)]
 pub fn smallest_eigen(a: f32, b: f32, c: f32) -> (f32, [f32; 2]) {
     let half_tr = 0.5 * (a + c);
@@ -326,15 +339,26 @@ pub fn smallest_eigen(a: f32, b: f32, c: f32) -> (f32, [f32; 2]) {
         (v1[0] * v1[0] + v1[1] * v1[1]).sqrt(),
         (v2[0] * v2[0] + v2[1] * v2[1]).sqrt(),
     );
-    let v = if n1 >= n2 {
+    let first = n1 >= n2;
+    let longer = if first { n1 } else { n2 };
+    let scale = if (a.abs() + c.abs()) > f32::MIN_POSITIVE {
+        a.abs() + c.abs()
+    } else {
+        f32::MIN_POSITIVE
+    };
+    // Isotropic: every direction is an eigenvector.
+    let isotropic = longer <= f32::EPSILON * scale;
+    let v = if isotropic {
+        if a <= c {
+            [1.0, 0.0]
+        } else {
+            [0.0, 1.0]
+        }
+    } else if first {
         [v1[0] / n1, v1[1] / n1]
     } else {
         [v2[0] / n2, v2[1] / n2]
     };
-    if n1.max(n2) <= f32::EPSILON * (a.abs() + c.abs()).max(f32::MIN_POSITIVE) {
-        // Isotropic: every direction is an eigenvector.
-        return (lambda, if a <= c { [1.0, 0.0] } else { [0.0, 1.0] });
-    }
     (lambda, v)
 }
 

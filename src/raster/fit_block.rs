@@ -7,7 +7,7 @@
 //! operations as [`super::fit::fit_two`]'s, so the fits are the same, bit
 //! for bit (a test below checks it).
 
-use super::fit::{Kernels, Line, LineFit};
+use super::fit::{Kernels, Line, LineFit, GAMMA, MIN_SHORT_RADIUS};
 use super::gradient::Gradient;
 use super::simd::{F32x8, Lanes};
 
@@ -140,12 +140,13 @@ pub fn fit_block(
     let large = lines(&m, kernels.large_radius);
     let small_dist = distance_sums(&small, &weights[..ns], kernels);
     let large_dist = distance_sums(&large, weights, kernels);
-    std::array::from_fn(|l| {
-        (
-            small[l].map(|s| s.with_distance_sum(small_dist.0[l], kernels.small_radius)),
-            large[l].map(|s| s.with_distance_sum(large_dist.0[l], kernels.large_radius)),
-        )
-    })
+    let small = small.fits(small_dist, kernels.small_radius);
+    let large = large.fits(large_dist, kernels.large_radius);
+    let mut fits = [(None, None); LANES];
+    for (l, fit) in fits.iter_mut().enumerate() {
+        *fit = (small[l], large[l]);
+    }
+    fits
 }
 
 /// Adds to the moments `m` the weighted terms of each offset in `offsets`
@@ -184,27 +185,83 @@ fn accumulate(
     }
 }
 
-/// Each lane's line from its moments.
+/// The lines of [`LANES`] pixels, one lane each, kept apart by quantity
+/// so that what follows them vectorises too.
+struct LaneLines {
+    /// Whether the lane has a line (its weights do not sum to zero).
+    valid: [bool; LANES],
+    error: F32x8,
+    /// The unit normal; 0 in a lane with no line.
+    normal: [F32x8; 2],
+    centre: [F32x8; 2],
+    /// n · centre; 0 in a lane with no line.
+    offset: F32x8,
+    weight_sum: F32x8,
+}
+
+impl LaneLines {
+    /// The fits of the lanes that have a line, given their distance sums
+    /// (the lane-wise [`Line::with_distance_sum`]).
+    #[inline(always)]
+    fn fits(&self, dist: F32x8, radius: f32) -> [Option<LineFit>; LANES] {
+        let spread = F32x8::splat(GAMMA) * dist / self.weight_sum;
+        let short_radius = spread.map(|r| r.clamp(MIN_SHORT_RADIUS, radius));
+        let mut fits = [None; LANES];
+        for (l, fit) in fits.iter_mut().enumerate() {
+            if self.valid[l] {
+                *fit = Some(LineFit {
+                    error: self.error.0[l],
+                    normal: [self.normal[0].0[l], self.normal[1].0[l]],
+                    centre: [self.centre[0].0[l], self.centre[1].0[l]],
+                    short_radius: short_radius.0[l],
+                });
+            }
+        }
+        fits
+    }
+}
+
+/// Each lane's line from its moments: [`Line::of_moments`], computed for
+/// every lane at once (it has no branch, so the lane loop vectorises).
 #[inline(always)]
-fn lines(m: &[F32x8; 6], radius: f32) -> [Option<Line>; LANES] {
-    std::array::from_fn(|l| Line::of_moments(&std::array::from_fn(|q| m[q].0[l]), radius))
+fn lines(m: &[F32x8; 6], radius: f32) -> LaneLines {
+    let mut parts = [[0.0f32; LANES]; 6];
+    let mut valid = [false; LANES];
+    for l in 0..LANES {
+        let line = Line::of_moments_unchecked(&std::array::from_fn(|q| m[q].0[l]), radius);
+        // The test of Line::of_moments, negated: Σ w is a sum of finite
+        // products, never NaN.
+        valid[l] = m[0].0[l] > f32::EPSILON;
+        let keep = |v: f32| if valid[l] { v } else { 0.0 };
+        let values = [
+            line.error,
+            keep(line.normal[0]),
+            keep(line.normal[1]),
+            line.centre[0],
+            line.centre[1],
+            keep(line.offset),
+        ];
+        for (part, v) in parts.iter_mut().zip(values) {
+            part[l] = v;
+        }
+    }
+    let [error, nx, ny, mx, my, offset] = parts.map(Lanes);
+    LaneLines {
+        valid,
+        error,
+        normal: [nx, ny],
+        centre: [mx, my],
+        offset,
+        weight_sum: m[0],
+    }
 }
 
 /// Σ w·|n·p − offset| of each lane over the first `weights.len()` offsets,
 /// in the four partial sums (offset k into sum k mod 4, the tail into the
 /// first) that [`super::fit`]'s scalar distance sum uses.
 #[inline(always)]
-fn distance_sums(lines: &[Option<Line>; LANES], weights: &[F32x8], kernels: &Kernels) -> F32x8 {
-    let mut nx = [0.0f32; LANES];
-    let mut ny = [0.0f32; LANES];
-    let mut offset = [0.0f32; LANES];
-    for (l, line) in lines.iter().enumerate() {
-        if let Some(line) = line {
-            [nx[l], ny[l]] = line.normal;
-            offset[l] = line.offset;
-        }
-    }
-    let (nx, ny, offset) = (Lanes(nx), Lanes(ny), Lanes(offset));
+fn distance_sums(lines: &LaneLines, weights: &[F32x8], kernels: &Kernels) -> F32x8 {
+    let ([nx, ny], offset) = (lines.normal, lines.offset);
     let term = |w: F32x8, k: usize| {
         let (dx, dy) = (F32x8::splat(kernels.dx[k]), F32x8::splat(kernels.dy[k]));
         w * (nx * dx + ny * dy - offset).abs()
