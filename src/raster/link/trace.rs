@@ -73,10 +73,7 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
     let usable: Vec<bool> = (0..n)
         .map(|i| ridges.is_ridge[i] && likelihood[i] > params.floor)
         .collect();
-    let mut seeds: Vec<usize> = (0..n).filter(|&i| usable[i]).collect();
-    // No two seeds compare equal (ties go by index), so the unstable sort
-    // gives the one order there is.
-    seeds.sort_unstable_by(|&a, &b| likelihood[b].total_cmp(&likelihood[a]).then(a.cmp(&b)));
+    let seeds = seed_order(&usable, likelihood);
     let open = (0..n)
         .map(|i| {
             if usable[i] {
@@ -89,12 +86,10 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
     let mut tracer = Tracer {
         ridges,
         likelihood,
-        usable,
         open,
         owner: vec![FREE; n],
         params: *params,
         gap_offsets: GapOffsets::new(params.bridge),
-        ahead: Vec::new(),
     };
     let mut chains = Vec::new();
     for seed in seeds {
@@ -107,11 +102,41 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
     join_ends(chains, ridges, params.bridge)
 }
 
+/// The usable pixels in the order chains grow from them: by falling L,
+/// ties by index.
+fn seed_order(usable: &[bool], likelihood: &[f32]) -> Vec<usize> {
+    let seeds = (0..usable.len()).filter(|&i| usable[i]);
+    if u32::try_from(usable.len()).is_err() {
+        let mut seeds: Vec<usize> = seeds.collect();
+        seeds.sort_unstable_by(|&a, &b| likelihood[b].total_cmp(&likelihood[a]).then(a.cmp(&b)));
+        return seeds;
+    }
+    // One u64 per seed, which sorts as (L falling, index rising): the sort
+    // compares plain integers instead of reading L through the indices. No
+    // two keys are equal, so the unstable sort gives the one order there is.
+    let mut keys: Vec<u64> = seeds
+        .map(|i| u64::from(!total_order_key(likelihood[i])) << 32 | i as u64)
+        .collect();
+    keys.sort_unstable();
+    keys.into_iter()
+        .map(|k| (k & u64::from(u32::MAX)) as usize)
+        .collect()
+}
+
+/// An integer that orders like `f32::total_cmp` orders the floats.
+fn total_order_key(v: f32) -> u32 {
+    let bits = v.to_bits();
+    if bits >> 31 == 1 {
+        !bits
+    } else {
+        bits | 1 << 31
+    }
+}
+
 /// The tracing state: which chain owns each pixel.
 struct Tracer<'a> {
     ridges: &'a Ridges,
     likelihood: &'a [f32],
-    usable: Vec<bool>,
     owner: Vec<u32>,
     /// L where a pixel is usable and unclaimed, else −∞: [`Tracer::free`]
     /// in one read.
@@ -119,18 +144,33 @@ struct Tracer<'a> {
     params: TraceParams,
     /// [`GapOffsets`] of the bridge radius.
     gap_offsets: GapOffsets,
-    /// Scratch of [`Tracer::bridge`]: which offsets lie in the cone ahead.
-    ahead: Vec<bool>,
 }
 
 /// The offsets (dx, dy) a gap may be jumped by, with their lengths: farther
 /// than one pixel step (dx² + dy² > 2) and at most the radius, in scan
-/// order (rows, then columns).
+/// order (rows, then columns); and the same offsets by direction, so that a
+/// bridge looks only at those near its cone.
 struct GapOffsets {
     steps: Vec<(isize, isize)>,
     dx: Vec<f32>,
     dy: Vec<f32>,
     dist: Vec<f32>,
+    /// The indices of the offsets whose angle falls in each of [`SECTORS`]
+    /// equal sectors of the circle.
+    by_sector: Vec<Vec<usize>>,
+}
+
+/// Sectors of [`GapOffsets::by_sector`] (5.6° each).
+const SECTORS: usize = 64;
+
+/// Half the angle of the sectors a bridge looks in: the cone's 30°, and a
+/// margin for a direction that is not exactly of unit length.
+const SECTOR_REACH: f32 = 31.0 * std::f32::consts::PI / 180.0;
+
+/// Where angle `theta` (radians, in [−π, π]) lies along the sectors, in
+/// units of one sector: its floor is the sector.
+fn sector_position(theta: f32) -> f32 {
+    (theta + std::f32::consts::PI) / std::f32::consts::TAU * SECTORS as f32
 }
 
 impl GapOffsets {
@@ -144,6 +184,11 @@ impl GapOffsets {
                 dist2 > 2.0 && dist2 <= radius * radius
             })
             .collect();
+        let mut by_sector = vec![Vec::new(); SECTORS];
+        for (k, &(dx, dy)) in steps.iter().enumerate() {
+            let at = sector_position((dy as f32).atan2(dx as f32)).floor() as usize;
+            by_sector[at.min(SECTORS - 1)].push(k);
+        }
         GapOffsets {
             dx: steps.iter().map(|s| s.0 as f32).collect(),
             dy: steps.iter().map(|s| s.1 as f32).collect(),
@@ -152,7 +197,31 @@ impl GapOffsets {
                 .map(|s| ((s.0 * s.0 + s.1 * s.1) as f32).sqrt())
                 .collect(),
             steps,
+            by_sector,
         }
+    }
+
+    /// Indices of the offsets, in no particular order, that include every
+    /// offset k with (dx_k, dy_k)·d / dist_k ≥ cos 30°: for a direction of
+    /// length 1 (to within 0.1 %) those of the sectors within
+    /// [`SECTOR_REACH`] of it (the cone is at most 30.1° wide then), for
+    /// any other all of them.
+    fn near(&self, d: [f32; 2]) -> impl Iterator<Item = usize> + '_ {
+        let len2 = d[0] * d[0] + d[1] * d[1];
+        let (all, sectors) = if (0.998..=1.002).contains(&len2) {
+            let phi = d[1].atan2(d[0]);
+            let from = sector_position(phi - SECTOR_REACH).floor() as isize;
+            let to = sector_position(phi + SECTOR_REACH).floor() as isize;
+            (None, Some(from..=to))
+        } else {
+            (Some(0..self.steps.len()), None)
+        };
+        let in_sectors = sectors
+            .into_iter()
+            .flatten()
+            .flat_map(|s| &self.by_sector[s.rem_euclid(SECTORS as isize) as usize])
+            .copied();
+        all.into_iter().flatten().chain(in_sectors)
     }
 }
 
@@ -174,7 +243,8 @@ impl Tracer<'_> {
         self.open[q] = f32::NEG_INFINITY;
         let nq = self.ridges.normal[q];
         for (r, s) in neighbour_steps(q, self.ridges.width, self.ridges.height) {
-            if !self.usable[r] || self.owner[r] != FREE {
+            // Not usable, or already claimed.
+            if self.open[r] == f32::NEG_INFINITY {
                 continue;
             }
             let across = (s[0] * nq[0] + s[1] * nq[1]).abs() / step_length(s);
@@ -343,30 +413,22 @@ impl Tracer<'_> {
     /// a normal like `np` and the lowest eq. (5) cost, if that cost is below
     /// h_b (§4.2.1). At a T-junction nothing lies beyond the bar, so a stem
     /// stops on it.
-    fn bridge(&mut self, p: usize, np: [f32; 2], d: [f32; 2], stop: f32) -> Option<usize> {
+    fn bridge(&self, p: usize, np: [f32; 2], d: [f32; 2], stop: f32) -> Option<usize> {
         let (w, h) = (self.ridges.width as isize, self.ridges.height as isize);
         let radius = self.params.bridge;
         let pp = self.pos(p);
         let (px, py) = (p as isize % w, p as isize / w);
-        let mut best: Option<(f32, usize)> = None;
-        // The offsets in scan order (rows, then columns), so that of two
-        // equally cheap pixels the same one wins as in a plain scan; the
-        // cone test needs no memory, so it comes before the pixel's own.
-        // The cone test of every offset first, as one vectorisable loop (d
-        // and the offsets are finite, so `>=` is the negation of `<`).
+        // Of two equally cheap pixels the one first in scan order (the
+        // lower offset index k) wins, as in a plain scan of the offsets.
+        let mut best: Option<(f32, usize, usize)> = None;
         let gaps = &self.gap_offsets;
-        self.ahead.clear();
-        self.ahead.extend(
-            gaps.dx
-                .iter()
-                .zip(&gaps.dy)
-                .zip(&gaps.dist)
-                .map(|((&dx, &dy), &dist)| (dx * d[0] + dy * d[1]) / dist >= BRIDGE_CONE_COS),
-        );
-        for (k, &(dx, dy)) in gaps.steps.iter().enumerate() {
-            if !self.ahead[k] {
+        for k in gaps.near(d) {
+            // The cone (d and the offsets are finite, so `<` is the
+            // negation of `>=`).
+            if (gaps.dx[k] * d[0] + gaps.dy[k] * d[1]) / gaps.dist[k] < BRIDGE_CONE_COS {
                 continue;
             }
+            let (dx, dy) = gaps.steps[k];
             let (x, y) = (px + dx, py + dy);
             if x < 0 || y < 0 || x >= w || y >= h {
                 continue;
@@ -381,17 +443,49 @@ impl Tracer<'_> {
             }
             let pq = [pp[0] + gaps.dx[k], pp[1] + gaps.dy[k]];
             let cost = link_cost(pp, np, pq, nq); // eq. (5)
-            if cost < radius && best.is_none_or(|(c, _)| cost < c) {
-                best = Some((cost, q));
+            if cost < radius && best.is_none_or(|(c, j, _)| cost < c || (cost == c && k < j)) {
+                best = Some((cost, k, q));
             }
         }
-        best.map(|(_, q)| q)
+        best.map(|(_, _, q)| q)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn total_order_keys_order_like_total_cmp() {
+        let values = [
+            f32::NEG_INFINITY,
+            -2.5,
+            -f32::MIN_POSITIVE,
+            -0.0,
+            0.0,
+            1e-40,
+            0.25,
+            0.5,
+            1.0,
+            f32::INFINITY,
+        ];
+        for a in values {
+            for b in values {
+                assert_eq!(
+                    total_order_key(a).cmp(&total_order_key(b)),
+                    a.total_cmp(&b),
+                    "{a} {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn seeds_go_by_falling_likelihood_then_by_index() {
+        let likelihood = [0.5, 0.9, 0.5, 0.1, 0.9, 0.7];
+        let usable = [true, true, true, false, true, true];
+        assert_eq!(seed_order(&usable, &likelihood), vec![1, 4, 5, 0, 2]);
+    }
 
     #[test]
     fn step_lengths_are_what_hypot_gives() {
@@ -407,6 +501,30 @@ mod tests {
                 s[0].hypot(s[1]).to_bits(),
                 "{s:?}"
             );
+        }
+    }
+
+    #[test]
+    fn offsets_near_a_direction_hold_its_whole_cone_once() {
+        let offsets = GapOffsets::new(7.0);
+        for i in 0..720 {
+            let a = i as f32 * std::f32::consts::TAU / 720.0;
+            for len in [1.0f32, 1.0005, 0.9995, 1.5, 0.5] {
+                let d = [len * a.cos(), len * a.sin()];
+                let near: Vec<usize> = offsets.near(d).collect();
+                let mut unique = near.clone();
+                unique.sort_unstable();
+                unique.dedup();
+                assert_eq!(unique.len(), near.len(), "{d:?}");
+                for k in 0..offsets.steps.len() {
+                    let ahead = (offsets.dx[k] * d[0] + offsets.dy[k] * d[1]) / offsets.dist[k]
+                        >= BRIDGE_CONE_COS;
+                    assert!(!ahead || near.contains(&k), "{d:?} {k}");
+                }
+                if len == 1.0 {
+                    assert!(near.len() < offsets.steps.len() / 3, "{d:?}");
+                }
+            }
         }
     }
 
