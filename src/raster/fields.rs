@@ -268,44 +268,55 @@ pub fn assemble(results: &[Band], w: usize, h: usize) -> Fields {
 
 /// [`assemble`] with its loops compiled for `isa`.
 pub fn assemble_on(isa: Isa, results: &[Band], w: usize, h: usize) -> Fields {
-    simd::run(
-        isa,
-        #[inline(always)]
-        || assemble_bands(results, w, h),
-    )
-}
-
-#[inline(always)]
-fn assemble_bands(results: &[Band], w: usize, h: usize) -> Fields {
+    assert_eq!(
+        results.len(),
+        h.div_ceil(BAND_ROWS),
+        "one band per {BAND_ROWS} rows"
+    );
     let stride = w + SPLAT_LANES;
-    let mut likelihood = vec![0.0f32; w * h];
-    let mut error_small = Vec::with_capacity(w * h);
-    let mut error_large = Vec::with_capacity(w * h);
-    for band in results {
-        for r in 0..band.rows {
-            let y = band.y0 + r;
-            if y < 0 || y >= h as i32 {
-                continue;
-            }
-            let dst = &mut likelihood[y as usize * w..(y as usize + 1) * w];
-            let src = &band.acc[r as usize * stride..r as usize * stride + w];
-            for (d, s) in dst.iter_mut().zip(src) {
-                *d += s;
-            }
-        }
-        error_small.extend_from_slice(&band.e_small);
-        error_large.extend_from_slice(&band.e_large);
-    }
-    let blur: Vec<f32> = error_small
-        .par_iter()
-        .zip(&error_large)
-        .map(|(&ed, &eb)| blurriness(ed, eb))
-        .collect();
-    let scale: Vec<f32> = error_small
-        .par_iter()
-        .zip(&error_large)
-        .map(|(&ed, &eb)| feature_scale(ed, eb))
-        .collect();
+    let n = w * h;
+    let (mut likelihood, mut error_small, mut error_large) =
+        (vec![0.0f32; n], vec![0.0f32; n], vec![0.0f32; n]);
+    let (mut blur, mut scale) = (vec![0.0f32; n], vec![0.0f32; n]);
+    // Chunks of no pixels cannot be made; an empty image has no bands.
+    let rows = (BAND_ROWS * w).max(1);
+    // One band's rows of every field at a time, in parallel: each pixel's
+    // L is still the sum of the bands' splats in band order, from 0.
+    likelihood
+        .par_chunks_mut(rows)
+        .zip(error_small.par_chunks_mut(rows))
+        .zip(error_large.par_chunks_mut(rows))
+        .zip(blur.par_chunks_mut(rows))
+        .zip(scale.par_chunks_mut(rows))
+        .zip(results.par_iter().enumerate())
+        .for_each(|(((((l, ed), eb), b), f), (k, own))| {
+            simd::run(
+                isa,
+                #[inline(always)]
+                || {
+                    for (r, dst) in l.chunks_exact_mut(w).enumerate() {
+                        let y = (k * BAND_ROWS + r) as i32;
+                        for band in results {
+                            let at = y - band.y0;
+                            if at < 0 || at >= band.rows {
+                                continue;
+                            }
+                            let at = at as usize * stride;
+                            for (d, s) in dst.iter_mut().zip(&band.acc[at..at + w]) {
+                                *d += s;
+                            }
+                        }
+                    }
+                    ed.copy_from_slice(&own.e_small);
+                    eb.copy_from_slice(&own.e_large);
+                    let errors = ed.iter().zip(&*eb);
+                    for ((b, f), (&d, &e)) in b.iter_mut().zip(f.iter_mut()).zip(errors) {
+                        *b = blurriness(d, e);
+                        *f = feature_scale(d, e);
+                    }
+                },
+            )
+        });
     normalise(&mut likelihood);
     Fields {
         width: w,
@@ -339,6 +350,18 @@ pub fn normalise(values: &mut [f32]) {
 mod tests {
     use super::super::gradient::sobel;
     use super::*;
+
+    #[test]
+    fn an_image_with_no_pixels_has_empty_fields() {
+        let params = FieldParams {
+            small_kernel: 3.0,
+            large_kernel: 7.0,
+        };
+        for (w, h) in [(0, 0), (0, 20), (20, 0)] {
+            let f = compute_fields(&sobel(&[], w, h), &params);
+            assert!(f.likelihood.is_empty() && f.feature_scale.is_empty(), "{w}×{h}");
+        }
+    }
 
     #[test]
     fn blurriness_grows_with_error_and_is_clamped() {
