@@ -359,7 +359,10 @@ mod tests {
         };
         for (w, h) in [(0, 0), (0, 20), (20, 0)] {
             let f = compute_fields(&sobel(&[], w, h), &params);
-            assert!(f.likelihood.is_empty() && f.feature_scale.is_empty(), "{w}×{h}");
+            assert!(
+                f.likelihood.is_empty() && f.feature_scale.is_empty(),
+                "{w}×{h}"
+            );
         }
     }
 

@@ -49,6 +49,43 @@ pub fn to_string_styled(drawing: &Drawing, style: &Style) -> String {
     )
 }
 
+/// Each mark's outline as path data, and with `editable` its power stroke
+/// (nothing for the visible strokes a pen `plan` draws instead).
+fn outlines(
+    drawing: &Drawing,
+    marks: &[Vec<Mark>],
+    plan: Option<&Plan>,
+    editable: bool,
+) -> Vec<Vec<(String, Option<PowerStroke>)>> {
+    marks
+        .par_iter()
+        .map(|ms| {
+            ms.iter()
+                .map(|m| {
+                    if plan.is_some() && drawing.strokes[m.stroke].visible {
+                        return (String::new(), None);
+                    }
+                    let power = if editable { editable::of_mark(m) } else { None };
+                    (path_data(&mark_outline(m)), power)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The `xlink:href` of the source layer's image: a data URL of the
+/// embedded file, or the escaped link.
+fn source_href(source: &SourceImage) -> Option<String> {
+    match source {
+        SourceImage::Encoded { mime, bytes } => Some(format!(
+            "data:{mime};base64,{}",
+            base64::engine::general_purpose::STANDARD.encode(bytes)
+        )),
+        SourceImage::Linked { href } => Some(escape(href)),
+        SourceImage::None => None,
+    }
+}
+
 /// Renders `drawing` with resolved `marks` (and a pen `plan` in plotter
 /// mode) on `placement`'s page; with `parts`, each part's strokes form a
 /// sub-layer of `lines`, `hidden` and `centerlines`. With `editable`, each
@@ -63,7 +100,15 @@ pub fn write(
     editable: bool,
 ) -> String {
     let (w, h) = (drawing.width, drawing.height);
-    let mut s = String::with_capacity(4096 + drawing.strokes.len() * 400);
+    let ids = stroke_ids(drawing);
+    // Each mark's outline, and with `editable` its power stroke; meanwhile
+    // the source image's reference (most of the file, for an embedded one).
+    let (outlines, href) = rayon::join(
+        || outlines(drawing, marks, plan, editable),
+        || source_href(&drawing.source),
+    );
+    let href_len = href.as_ref().map_or(0, String::len);
+    let mut s = String::with_capacity(4096 + drawing.strokes.len() * 400 + href_len);
     s.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n");
     let (sw, sh) = if placement.physical {
         (
@@ -90,7 +135,6 @@ pub fn write(
         names::PROVENANCE_ID,
         escape(&provenance)
     );
-    let ids = stroke_ids(drawing);
     let mark_id = |k: usize, m: &Mark| {
         if m.pass == 0 {
             ids[k].clone()
@@ -98,21 +142,6 @@ pub fn write(
             format!("{}-p{}", ids[k], m.pass + 1)
         }
     };
-    // Each mark's outline, and with `editable` its power stroke.
-    let outlines: Vec<Vec<(String, Option<PowerStroke>)>> = marks
-        .par_iter()
-        .map(|ms| {
-            ms.iter()
-                .map(|m| {
-                    if plan.is_some() && drawing.strokes[m.stroke].visible {
-                        return (String::new(), None);
-                    }
-                    let power = if editable { editable::of_mark(m) } else { None };
-                    (path_data(&mark_outline(m)), power)
-                })
-                .collect()
-        })
-        .collect();
     if outlines.iter().flatten().any(|(_, p)| p.is_some()) {
         let _ = writeln!(s, "<defs id=\"{}\">", editable::DEFS_ID);
         for (k, ms) in marks.iter().enumerate() {
@@ -140,14 +169,6 @@ pub fn write(
         "{} sodipodi:insensitive=\"true\" style=\"display:none\">",
         layer_start(Layer::Source)
     );
-    let href = match &drawing.source {
-        SourceImage::Encoded { mime, bytes } => Some(format!(
-            "data:{mime};base64,{}",
-            base64::engine::general_purpose::STANDARD.encode(bytes)
-        )),
-        SourceImage::Linked { href } => Some(escape(href)),
-        SourceImage::None => None,
-    };
     if let Some(href) = href {
         let _ = write!(
             s,
