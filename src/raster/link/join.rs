@@ -67,29 +67,20 @@ pub fn join_ends(chains: Vec<Chain>, ridges: &Ridges, radius: f32) -> Vec<Chain>
         }
     }
     // Candidate joins, by cost; the grid of ends keeps the search local.
-    let cell = radius.max(1.0);
-    let key = |p: [f32; 2]| ((p[0] / cell) as i64, (p[1] / cell) as i64);
-    let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
-    for (e, end) in ends.iter().enumerate() {
-        grid.entry(key(end.pos)).or_default().push(e);
-    }
+    let grid = EndGrid::new(&ends, radius.max(1.0), ridges.width, ridges.height);
     let mut joins: Vec<(f32, usize, usize)> = Vec::new();
     for (a, ea) in ends.iter().enumerate() {
-        let (cx, cy) = key(ea.pos);
-        for gx in cx - 1..=cx + 1 {
-            for gy in cy - 1..=cy + 1 {
-                for &b in grid.get(&(gx, gy)).into_iter().flatten() {
-                    if b <= a {
-                        continue;
-                    }
-                    let eb = &ends[b];
-                    if let Some(cost) = join_cost(ea, eb, radius) {
-                        joins.push((cost, a, b));
-                    }
-                }
+        for b in grid.near(ea.pos) {
+            if b <= a {
+                continue;
+            }
+            if let Some(cost) = join_cost(ea, &ends[b], radius) {
+                joins.push((cost, a, b));
             }
         }
     }
+    // (a, b) is unique, so this order is total: the order the candidates
+    // were found in does not matter.
     joins.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
 
     // Apply them: each chain becomes a sequence of parts; union by list.
@@ -159,6 +150,68 @@ pub fn join_ends(chains: Vec<Chain>, ridges: &Ridges, radius: f32) -> Vec<Chain>
         .collect()
 }
 
+/// The ends in square cells of a fixed size, for finding those near a
+/// point: each cell's ends are a range of one list.
+struct EndGrid {
+    cell: f32,
+    columns: usize,
+    rows: usize,
+    /// Where each cell's ends start in `ends`; one more entry at the end.
+    starts: Vec<usize>,
+    ends: Vec<usize>,
+}
+
+impl EndGrid {
+    fn new(ends: &[End], cell: f32, width: usize, height: usize) -> EndGrid {
+        let columns = (width as f32 / cell) as usize + 1;
+        let rows = (height as f32 / cell) as usize + 1;
+        let mut grid = EndGrid {
+            cell,
+            columns,
+            rows,
+            starts: vec![0; columns * rows + 1],
+            ends: vec![0; ends.len()],
+        };
+        let cells: Vec<usize> = ends.iter().map(|e| grid.cell_of(e.pos)).collect();
+        for &c in &cells {
+            grid.starts[c + 1] += 1;
+        }
+        for c in 0..columns * rows {
+            grid.starts[c + 1] += grid.starts[c];
+        }
+        let mut next = grid.starts.clone();
+        for (e, &c) in cells.iter().enumerate() {
+            grid.ends[next[c]] = e;
+            next[c] += 1;
+        }
+        grid
+    }
+
+    /// The (column, row) of the cell holding `p`, clamped into the grid.
+    fn column_row(&self, p: [f32; 2]) -> (usize, usize) {
+        let at = |v: f32, n: usize| ((v / self.cell) as usize).min(n - 1);
+        (at(p[0], self.columns), at(p[1], self.rows))
+    }
+
+    fn cell_of(&self, p: [f32; 2]) -> usize {
+        let (x, y) = self.column_row(p);
+        y * self.columns + x
+    }
+
+    /// The ends in the cell of `p` and the eight around it: every end
+    /// within one cell size of `p`.
+    fn near(&self, p: [f32; 2]) -> impl Iterator<Item = usize> + '_ {
+        let (x, y) = self.column_row(p);
+        let (x0, x1) = (x.saturating_sub(1), (x + 1).min(self.columns - 1));
+        let (y0, y1) = (y.saturating_sub(1), (y + 1).min(self.rows - 1));
+        (y0..=y1).flat_map(move |gy| {
+            let row = gy * self.columns;
+            let (from, to) = (self.starts[row + x0], self.starts[row + x1 + 1]);
+            self.ends[from..to].iter().copied()
+        })
+    }
+}
+
 fn end_pixel(c: &Chain, tail: bool) -> usize {
     if tail {
         c.pixels[c.pixels.len() - 1]
@@ -170,6 +223,10 @@ fn end_pixel(c: &Chain, tail: bool) -> usize {
 /// The eq. (5) cost of joining two ends, if they face each other closely.
 fn join_cost(a: &End, b: &End, radius: f32) -> Option<f32> {
     let s = [b.pos[0] - a.pos[0], b.pos[1] - a.pos[1]];
+    // A cheap part of the test below: hypot is never less than either leg.
+    if s[0].abs() > radius || s[1].abs() > radius {
+        return None;
+    }
     let dist = s[0].hypot(s[1]);
     if dist > radius || a.out[0] * b.out[0] + a.out[1] * b.out[1] > -0.5 {
         return None;
@@ -189,4 +246,46 @@ fn join_cost(a: &End, b: &End, radius: f32) -> Option<f32> {
     }
     let cost = link_cost(a.pos, a.normal, b.pos, b.normal); // eq. (5)
     (cost < radius).then_some(cost)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_finds_every_end_within_a_cell_of_a_point() {
+        // Ends scattered over a 50 × 30 image, on and off cell borders.
+        let ends: Vec<End> = (0..200)
+            .map(|k| End {
+                chain: k,
+                tail: false,
+                pos: [((k * 37) % 50) as f32, ((k * 11) % 30) as f32],
+                out: [1.0, 0.0],
+                normal: [0.0, 1.0],
+            })
+            .collect();
+        let cell = 7.0;
+        let grid = EndGrid::new(&ends, cell, 50, 30);
+        for p in [
+            [0.0, 0.0],
+            [49.0, 29.0],
+            [21.0, 14.0],
+            [7.0, 7.0],
+            [13.9, 0.5],
+        ] {
+            let mut near: Vec<usize> = grid.near(p).collect();
+            near.sort_unstable();
+            let before = near.len();
+            near.dedup();
+            assert_eq!(near.len(), before, "an end listed twice near {p:?}");
+            for (e, end) in ends.iter().enumerate() {
+                let close = (end.pos[0] - p[0]).abs() <= cell && (end.pos[1] - p[1]).abs() <= cell;
+                assert!(!close || near.contains(&e), "end {e} near {p:?}");
+            }
+            assert!(
+                near.len() < ends.len(),
+                "the grid narrowed nothing near {p:?}"
+            );
+        }
+    }
 }
