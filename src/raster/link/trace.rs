@@ -146,26 +146,42 @@ struct Tracer<'a> {
     gap_offsets: GapOffsets,
 }
 
-/// The offsets (dx, dy) a gap may be jumped by, with their lengths: farther
-/// than one pixel step (dx² + dy² > 2) and at most the radius, in scan
-/// order (rows, then columns); and the same offsets by direction, so that a
-/// bridge looks only at those near its cone.
-struct GapOffsets {
-    steps: Vec<(isize, isize)>,
-    dx: Vec<f32>,
-    dy: Vec<f32>,
-    dist: Vec<f32>,
-    /// The indices of the offsets whose angle falls in each of [`SECTORS`]
-    /// equal sectors of the circle.
-    by_sector: Vec<Vec<usize>>,
+/// One offset (dx, dy) a gap may be jumped by, with what the cone test and
+/// the jump read.
+#[derive(Clone, Copy, Debug)]
+struct Gap {
+    /// Its index in scan order (rows, then columns): of two equally cheap
+    /// jumps the lower index wins.
+    k: usize,
+    step: (isize, isize),
+    /// The step as floats.
+    dx: f32,
+    dy: f32,
+    /// Its length.
+    dist: f32,
 }
 
-/// Sectors of [`GapOffsets::by_sector`] (5.6° each).
+/// The offsets a gap may be jumped by: farther than one pixel step
+/// (dx² + dy² > 2) and at most the radius; and the same offsets by
+/// direction, so that a bridge looks only at those near its cone.
+struct GapOffsets {
+    /// Every offset, in scan order.
+    all: Vec<Gap>,
+    /// For each of [`SECTORS`] equal sectors of the circle, the offsets
+    /// whose angle falls in it or in the [`SECTOR_SPAN`] sectors after it.
+    around: Vec<Vec<Gap>>,
+}
+
+/// Sectors of the circle (5.6° each).
 const SECTORS: usize = 64;
 
 /// Half the angle of the sectors a bridge looks in: the cone's 30°, and a
 /// margin for a direction that is not exactly of unit length.
 const SECTOR_REACH: f32 = 31.0 * std::f32::consts::PI / 180.0;
+
+/// Sectors after the first that 2 × [`SECTOR_REACH`] (11.02 sectors) can
+/// reach into.
+const SECTOR_SPAN: usize = 12;
 
 /// Where angle `theta` (radians, in [−π, π]) lies along the sectors, in
 /// units of one sector: its floor is the sector.
@@ -176,52 +192,53 @@ fn sector_position(theta: f32) -> f32 {
 impl GapOffsets {
     fn new(radius: f32) -> GapOffsets {
         let r = radius.floor() as isize;
-        let steps: Vec<(isize, isize)> = (-r..=r)
+        let all: Vec<Gap> = (-r..=r)
             .flat_map(|dy| (-r..=r).map(move |dx| (dx, dy)))
             .filter(|&(dx, dy)| {
                 let dist2 = (dx * dx + dy * dy) as f32;
                 // Gaps of one pixel are steps, not bridges.
                 dist2 > 2.0 && dist2 <= radius * radius
             })
+            .enumerate()
+            .map(|(k, (dx, dy))| Gap {
+                k,
+                step: (dx, dy),
+                dx: dx as f32,
+                dy: dy as f32,
+                dist: ((dx * dx + dy * dy) as f32).sqrt(),
+            })
             .collect();
-        let mut by_sector = vec![Vec::new(); SECTORS];
-        for (k, &(dx, dy)) in steps.iter().enumerate() {
-            let at = sector_position((dy as f32).atan2(dx as f32)).floor() as usize;
-            by_sector[at.min(SECTORS - 1)].push(k);
-        }
-        GapOffsets {
-            dx: steps.iter().map(|s| s.0 as f32).collect(),
-            dy: steps.iter().map(|s| s.1 as f32).collect(),
-            dist: steps
-                .iter()
-                .map(|s| ((s.0 * s.0 + s.1 * s.1) as f32).sqrt())
-                .collect(),
-            steps,
-            by_sector,
-        }
+        let sector_of = |g: &Gap| {
+            let at = sector_position(g.dy.atan2(g.dx)).floor() as usize;
+            at.min(SECTORS - 1)
+        };
+        let around = (0..SECTORS)
+            .map(|first| {
+                all.iter()
+                    .filter(|g| (sector_of(g) + SECTORS - first) % SECTORS <= SECTOR_SPAN)
+                    .copied()
+                    .collect()
+            })
+            .collect();
+        GapOffsets { all, around }
     }
 
-    /// Indices of the offsets, in no particular order, that include every
-    /// offset k with (dx_k, dy_k)·d / dist_k ≥ cos 30°: for a direction of
-    /// length 1 (to within 0.1 %) those of the sectors within
-    /// [`SECTOR_REACH`] of it (the cone is at most 30.1° wide then), for
-    /// any other all of them.
-    fn near(&self, d: [f32; 2]) -> impl Iterator<Item = usize> + '_ {
+    /// Offsets, in no particular order, that include every offset with
+    /// (dx, dy)·d / dist ≥ cos 30°: for a direction of length 1 (to within
+    /// 0.1 %) those of the sectors within [`SECTOR_REACH`] of it (the cone
+    /// is at most 30.1° wide then), for any other all of them.
+    fn near(&self, d: [f32; 2]) -> &[Gap] {
         let len2 = d[0] * d[0] + d[1] * d[1];
-        let (all, sectors) = if (0.998..=1.002).contains(&len2) {
-            let phi = d[1].atan2(d[0]);
-            let from = sector_position(phi - SECTOR_REACH).floor() as isize;
-            let to = sector_position(phi + SECTOR_REACH).floor() as isize;
-            (None, Some(from..=to))
-        } else {
-            (Some(0..self.steps.len()), None)
-        };
-        let in_sectors = sectors
-            .into_iter()
-            .flatten()
-            .flat_map(|s| &self.by_sector[s.rem_euclid(SECTORS as isize) as usize])
-            .copied();
-        all.into_iter().flatten().chain(in_sectors)
+        if !(0.998..=1.002).contains(&len2) {
+            return &self.all;
+        }
+        let phi = d[1].atan2(d[0]);
+        let from = sector_position(phi - SECTOR_REACH).floor() as isize;
+        let to = sector_position(phi + SECTOR_REACH).floor() as isize;
+        if to - from > SECTOR_SPAN as isize {
+            return &self.all;
+        }
+        &self.around[from.rem_euclid(SECTORS as isize) as usize]
     }
 }
 
@@ -421,14 +438,13 @@ impl Tracer<'_> {
         // Of two equally cheap pixels the one first in scan order (the
         // lower offset index k) wins, as in a plain scan of the offsets.
         let mut best: Option<(f32, usize, usize)> = None;
-        let gaps = &self.gap_offsets;
-        for k in gaps.near(d) {
+        for gap in self.gap_offsets.near(d) {
             // The cone (d and the offsets are finite, so `<` is the
             // negation of `>=`).
-            if (gaps.dx[k] * d[0] + gaps.dy[k] * d[1]) / gaps.dist[k] < BRIDGE_CONE_COS {
+            if (gap.dx * d[0] + gap.dy * d[1]) / gap.dist < BRIDGE_CONE_COS {
                 continue;
             }
-            let (dx, dy) = gaps.steps[k];
+            let (dx, dy) = gap.step;
             let (x, y) = (px + dx, py + dy);
             if x < 0 || y < 0 || x >= w || y >= h {
                 continue;
@@ -441,8 +457,9 @@ impl Tracer<'_> {
             if (np[0] * nq[0] + np[1] * nq[1]).abs() < LIKE_NORMALS {
                 continue;
             }
-            let pq = [pp[0] + gaps.dx[k], pp[1] + gaps.dy[k]];
+            let pq = [pp[0] + gap.dx, pp[1] + gap.dy];
             let cost = link_cost(pp, np, pq, nq); // eq. (5)
+            let k = gap.k;
             if cost < radius && best.is_none_or(|(c, j, _)| cost < c || (cost == c && k < j)) {
                 best = Some((cost, k, q));
             }
@@ -511,18 +528,17 @@ mod tests {
             let a = i as f32 * std::f32::consts::TAU / 720.0;
             for len in [1.0f32, 1.0005, 0.9995, 1.5, 0.5] {
                 let d = [len * a.cos(), len * a.sin()];
-                let near: Vec<usize> = offsets.near(d).collect();
+                let near: Vec<usize> = offsets.near(d).iter().map(|g| g.k).collect();
                 let mut unique = near.clone();
                 unique.sort_unstable();
                 unique.dedup();
                 assert_eq!(unique.len(), near.len(), "{d:?}");
-                for k in 0..offsets.steps.len() {
-                    let ahead = (offsets.dx[k] * d[0] + offsets.dy[k] * d[1]) / offsets.dist[k]
-                        >= BRIDGE_CONE_COS;
-                    assert!(!ahead || near.contains(&k), "{d:?} {k}");
+                for g in &offsets.all {
+                    let ahead = (g.dx * d[0] + g.dy * d[1]) / g.dist >= BRIDGE_CONE_COS;
+                    assert!(!ahead || near.contains(&g.k), "{d:?} {g:?}");
                 }
                 if len == 1.0 {
-                    assert!(near.len() < offsets.steps.len() / 3, "{d:?}");
+                    assert!(near.len() < offsets.all.len() / 3, "{d:?}");
                 }
             }
         }
@@ -531,16 +547,15 @@ mod tests {
     #[test]
     fn gap_offsets_are_beyond_a_step_and_within_the_radius_in_scan_order() {
         let offsets = GapOffsets::new(7.0);
-        assert!(offsets
-            .steps
-            .iter()
-            .zip(&offsets.dist)
-            .all(|(&(dx, dy), &d)| (dx * dx + dy * dy) > 2 && d <= 7.0));
-        let steps = &offsets.steps;
-        assert!(steps
-            .windows(2)
-            .all(|w| (w[0].1, w[0].0) < (w[1].1, w[1].0)));
+        assert!(offsets.all.iter().all(|g| {
+            let (dx, dy) = g.step;
+            (dx * dx + dy * dy) > 2 && g.dist <= 7.0
+        }));
+        assert!(offsets.all.windows(2).all(|w| {
+            let (a, b) = (w[0].step, w[1].step);
+            (a.1, a.0) < (b.1, b.0) && w[1].k == w[0].k + 1
+        }));
         // 149 pixels within 7, less the centre and its eight neighbours.
-        assert_eq!(steps.len(), 149 - 9);
+        assert_eq!(offsets.all.len(), 149 - 9);
     }
 }
