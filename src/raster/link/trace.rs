@@ -64,58 +64,53 @@ fn step_length(s: [f32; 2]) -> f32 {
     }
 }
 
-/// Marks pixels as not yet claimed by a chain.
-const FREE: u32 = u32::MAX;
-
 /// Traces every ridge pixel with L > `floor` into chains (see the module).
 pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -> Vec<Chain> {
     let n = ridges.width * ridges.height;
-    let usable: Vec<bool> = (0..n)
-        .map(|i| ridges.is_ridge[i] && likelihood[i] > params.floor)
-        .collect();
-    let seeds = seed_order(&usable, likelihood);
-    let open = (0..n)
+    // Usable pixels (ridge pixels with L above the floor) hold their L;
+    // L is finite, so −∞ marks every other pixel.
+    let open: Vec<f32> = (0..n)
         .map(|i| {
-            if usable[i] {
+            if ridges.is_ridge[i] && likelihood[i] > params.floor {
                 likelihood[i]
             } else {
                 f32::NEG_INFINITY
             }
         })
         .collect();
+    let seeds = seed_order(&open);
     let mut tracer = Tracer {
         ridges,
         likelihood,
         open,
-        owner: vec![FREE; n],
+        claimed: vec![false; n],
         params: *params,
         gap_offsets: GapOffsets::new(params.bridge),
     };
     let mut chains = Vec::new();
     for seed in seeds {
-        if tracer.owner[seed] != FREE {
+        if tracer.claimed[seed] {
             continue;
         }
-        let id = chains.len() as u32;
-        chains.push(tracer.trace_from(seed, id));
+        chains.push(tracer.trace_from(seed));
     }
     join_ends(chains, ridges, params.bridge)
 }
 
-/// The usable pixels in the order chains grow from them: by falling L,
-/// ties by index.
-fn seed_order(usable: &[bool], likelihood: &[f32]) -> Vec<usize> {
-    let seeds = (0..usable.len()).filter(|&i| usable[i]);
-    if u32::try_from(usable.len()).is_err() {
+/// The usable pixels (those of `open` above −∞, which hold their L) in the
+/// order chains grow from them: by falling L, ties by index.
+fn seed_order(open: &[f32]) -> Vec<usize> {
+    let seeds = (0..open.len()).filter(|&i| open[i] > f32::NEG_INFINITY);
+    if u32::try_from(open.len()).is_err() {
         let mut seeds: Vec<usize> = seeds.collect();
-        seeds.sort_unstable_by(|&a, &b| likelihood[b].total_cmp(&likelihood[a]).then(a.cmp(&b)));
+        seeds.sort_unstable_by(|&a, &b| open[b].total_cmp(&open[a]).then(a.cmp(&b)));
         return seeds;
     }
     // One u64 per seed, which sorts as (L falling, index rising): the sort
     // compares plain integers instead of reading L through the indices. No
     // two keys are equal, so the unstable sort gives the one order there is.
     let mut keys: Vec<u64> = seeds
-        .map(|i| u64::from(!total_order_key(likelihood[i])) << 32 | i as u64)
+        .map(|i| u64::from(!total_order_key(open[i])) << 32 | i as u64)
         .collect();
     keys.sort_unstable();
     keys.into_iter()
@@ -133,11 +128,12 @@ fn total_order_key(v: f32) -> u32 {
     }
 }
 
-/// The tracing state: which chain owns each pixel.
+/// The tracing state: which pixels chains have claimed. (Which chain
+/// claimed a pixel is never asked, so one flag a pixel is kept.)
 struct Tracer<'a> {
     ridges: &'a Ridges,
     likelihood: &'a [f32],
-    owner: Vec<u32>,
+    claimed: Vec<bool>,
     /// L where a pixel is usable and unclaimed, else −∞: [`Tracer::free`]
     /// in one read.
     open: Vec<f32>,
@@ -251,12 +247,12 @@ enum End {
 }
 
 impl Tracer<'_> {
-    /// Claims pixel `q` for chain `id`, with the ridge pixels right beside
+    /// Claims pixel `q` for the chain being traced, with the ridge pixels right beside
     /// it across the ridge: where a crest falls exactly between two rows of
     /// pixels both are ridge pixels, and the second row would otherwise be
     /// traced as a parallel double of the line.
-    fn claim(&mut self, q: usize, id: u32) {
-        self.owner[q] = id;
+    fn claim(&mut self, q: usize) {
+        self.claimed[q] = true;
         self.open[q] = f32::NEG_INFINITY;
         let nq = self.ridges.normal[q];
         for (r, s) in neighbour_steps(q, self.ridges.width, self.ridges.height) {
@@ -267,25 +263,25 @@ impl Tracer<'_> {
             let across = (s[0] * nq[0] + s[1] * nq[1]).abs() / step_length(s);
             let nr = self.ridges.normal[r];
             if across > 0.9 && (nq[0] * nr[0] + nq[1] * nr[1]).abs() >= LIKE_NORMALS {
-                self.owner[r] = id;
+                self.claimed[r] = true;
                 self.open[r] = f32::NEG_INFINITY;
             }
         }
     }
 
-    fn trace_from(&mut self, seed: usize, id: u32) -> Chain {
-        self.claim(seed, id);
+    fn trace_from(&mut self, seed: usize) -> Chain {
+        self.claim(seed);
         let n = self.ridges.normal[seed];
         let tangent = [-n[1], n[0]];
         let mut forward = vec![seed];
-        if let End::Loop = self.extend(&mut forward, tangent, id) {
+        if let End::Loop = self.extend(&mut forward, tangent) {
             return Chain {
                 pixels: forward,
                 closed: true,
             };
         }
         let mut backward = vec![seed];
-        self.extend(&mut backward, [-tangent[0], -tangent[1]], id);
+        self.extend(&mut backward, [-tangent[0], -tangent[1]]);
         backward.reverse();
         backward.pop();
         backward.extend(forward);
@@ -337,7 +333,7 @@ impl Tracer<'_> {
     }
 
     /// Grows `path` from its last pixel along `initial` until it ends.
-    fn extend(&mut self, path: &mut Vec<usize>, initial: [f32; 2], id: u32) -> End {
+    fn extend(&mut self, path: &mut Vec<usize>, initial: [f32; 2]) -> End {
         loop {
             let recent = &path[path.len().saturating_sub(RECENT)..];
             let mean =
@@ -346,7 +342,7 @@ impl Tracer<'_> {
             let d = self.direction(path, initial);
             let p = *path.last().expect("a chain has a pixel");
             if let Some(q) = self.best_step(p, d, stop) {
-                self.claim(q, id);
+                self.claim(q);
                 path.push(q);
                 continue;
             }
@@ -355,8 +351,8 @@ impl Tracer<'_> {
             }
             if let Some(q) = self.bridge(p, self.recent_normal(path), d, stop) {
                 for q in line_pixels(p, q, self.ridges.width).into_iter().skip(1) {
-                    if self.owner[q] == FREE {
-                        self.claim(q, id);
+                    if !self.claimed[q] {
+                        self.claim(q);
                     }
                     path.push(q);
                 }
@@ -499,9 +495,8 @@ mod tests {
 
     #[test]
     fn seeds_go_by_falling_likelihood_then_by_index() {
-        let likelihood = [0.5, 0.9, 0.5, 0.1, 0.9, 0.7];
-        let usable = [true, true, true, false, true, true];
-        assert_eq!(seed_order(&usable, &likelihood), vec![1, 4, 5, 0, 2]);
+        let open = [0.5, 0.9, 0.5, f32::NEG_INFINITY, 0.9, 0.7];
+        assert_eq!(seed_order(&open), vec![1, 4, 5, 0, 2]);
     }
 
     #[test]
