@@ -14,25 +14,25 @@ pub struct BoxMeans {
 impl BoxMeans {
     /// The tables of `planes`, each `width` × `height`.
     pub fn new(planes: &[&[f32]], width: usize, height: usize) -> BoxMeans {
-        let stride = width + 1;
         let tables = planes
             .par_iter()
-            .map(|plane| {
-                let mut table = vec![0.0f64; stride * (height + 1)];
-                for y in 0..height {
-                    let mut row = 0.0f64;
-                    for x in 0..width {
-                        row += f64::from(plane[y * width + x]);
-                        table[(y + 1) * stride + x + 1] = table[y * stride + x + 1] + row;
-                    }
-                }
-                table
-            })
+            .map(|plane| table(width, height, |i| plane[i]))
             .collect();
         BoxMeans {
             width,
             height,
             tables,
+        }
+    }
+
+    /// The table of one plane whose value at pixel i is `value(i)`, for a
+    /// plane that need not be made first (the same sums as
+    /// [`BoxMeans::new`] of that plane).
+    pub fn of_values(width: usize, height: usize, value: impl Fn(usize) -> f32) -> BoxMeans {
+        BoxMeans {
+            width,
+            height,
+            tables: vec![table(width, height, value)],
         }
     }
 
@@ -61,5 +61,51 @@ impl BoxMeans {
                 / area;
         }
         true
+    }
+}
+
+/// The summed-area table of the plane `value` (row-major, `width` ×
+/// `height`): entry (x, y) of the (width + 1) × (height + 1) table is the
+/// sum over the pixels left of x and above y, in f64.
+fn table(width: usize, height: usize, value: impl Fn(usize) -> f32) -> Vec<f64> {
+    let stride = width + 1;
+    let mut table = vec![0.0f64; stride * (height + 1)];
+    for y in 0..height {
+        let mut row = 0.0f64;
+        for x in 0..width {
+            row += f64::from(value(y * width + x));
+            table[(y + 1) * stride + x + 1] = table[y * stride + x + 1] + row;
+        }
+    }
+    table
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_means_are_the_means_of_the_clipped_square() {
+        // 5 × 4 plane, value x + 10 y.
+        let plane: Vec<f32> = (0..20).map(|i| (i % 5 + 10 * (i / 5)) as f32).collect();
+        let means = BoxMeans::new(&[&plane], 5, 4);
+        let mut out = [0.0f64];
+        // The 3 × 3 square about (2, 1): mean x 2, mean y 1.
+        assert!(means.mean_at(2, 1, 1, &mut out));
+        assert_eq!(out[0], 12.0);
+        // About the corner (0, 0), clipped to the 2 × 2 pixels inside.
+        assert!(means.mean_at(0, 0, 1, &mut out));
+        assert_eq!(out[0], 0.5 + 10.0 * 0.5);
+        // Wholly outside: no mean, `out` untouched.
+        assert!(!means.mean_at(-5, -5, 1, &mut out));
+        assert_eq!(out[0], 5.5);
+    }
+
+    #[test]
+    fn a_plane_given_by_values_has_the_table_of_the_plane_made_first() {
+        let plane: Vec<f32> = (0..35).map(|i| ((i * 7) % 11) as f32 * 0.1).collect();
+        let made = BoxMeans::new(&[&plane], 7, 5);
+        let given = BoxMeans::of_values(7, 5, |i| plane[i]);
+        assert_eq!(made.tables, given.tables);
     }
 }

@@ -52,12 +52,15 @@ pub const SALIENCE_GAIN: f32 = 2.0;
 pub fn surround(ridges: &Ridges, likelihood: &[f32], large_kernel: f32) -> Vec<f32> {
     let (w, h) = (ridges.width, ridges.height);
     let r = (SURROUND_RADIUS * large_kernel).floor().max(1.0);
-    let on_ridges: Vec<f32> = likelihood
-        .iter()
-        .zip(&ridges.is_ridge)
-        .map(|(&l, &ridge)| if ridge { l } else { 0.0 })
-        .collect();
-    let means = BoxMeans::new(&[&on_ridges], w, h);
+    // L on the ridge pixels, 0 elsewhere, summed without making the plane.
+    let on_ridges = |i: usize| {
+        if ridges.is_ridge[i] {
+            likelihood[i]
+        } else {
+            0.0
+        }
+    };
+    let means = BoxMeans::of_values(w, h, on_ridges);
     (0..w * h)
         .into_par_iter()
         .map(|i| {
