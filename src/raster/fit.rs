@@ -265,10 +265,7 @@ impl Line {
     /// weights sum to zero.
     #[inline(always)]
     pub(super) fn of_moments(m: &[f32; 6], radius: f32) -> Option<Line> {
-        if m[0] <= f32::EPSILON {
-            return None;
-        }
-        Some(Line::of_moments_unchecked(m, radius))
+        has_weights(m[0]).then(|| Line::of_moments_unchecked(m, radius))
     }
 
     /// [`Line::of_moments`] without the test of Σ w, and without a branch
@@ -305,9 +302,24 @@ impl Line {
             error: self.error,
             normal: self.normal,
             centre: self.centre,
-            short_radius: (GAMMA * dist / self.weight_sum).clamp(MIN_SHORT_RADIUS, radius),
+            short_radius: short_radius(dist, self.weight_sum, radius),
         }
     }
+}
+
+/// Whether weights summing to `weight_sum` (Σ w, a sum of finite
+/// products, never NaN) define a line.
+#[inline(always)]
+pub(super) fn has_weights(weight_sum: f32) -> bool {
+    weight_sum > f32::EPSILON
+}
+
+/// The short radius of K'_i: γ × the weighted mean distance `dist` /
+/// `weight_sum` of the kernel's points to the line, clamped to
+/// [MIN_SHORT_RADIUS, `radius`].
+#[inline(always)]
+pub(super) fn short_radius(dist: f32, weight_sum: f32, radius: f32) -> f32 {
+    (GAMMA * dist / weight_sum).clamp(MIN_SHORT_RADIUS, radius)
 }
 
 /// The line fit from the moments `m` and the weights of the first offsets

@@ -7,7 +7,7 @@
 //! operations as [`super::fit::fit_two`]'s, so the fits are the same, bit
 //! for bit (a test below checks it).
 
-use super::fit::{Kernels, Line, LineFit, GAMMA, MIN_SHORT_RADIUS};
+use super::fit::{has_weights, short_radius, Kernels, Line, LineFit};
 use super::gradient::Gradient;
 use super::simd::{F32x8, Lanes};
 
@@ -204,8 +204,10 @@ impl LaneLines {
     /// (the lane-wise [`Line::with_distance_sum`]).
     #[inline(always)]
     fn fits(&self, dist: F32x8, radius: f32) -> [Option<LineFit>; LANES] {
-        let spread = F32x8::splat(GAMMA) * dist / self.weight_sum;
-        let short_radius = spread.map(|r| r.clamp(MIN_SHORT_RADIUS, radius));
+        let mut short = [0.0f32; LANES];
+        for (l, r) in short.iter_mut().enumerate() {
+            *r = short_radius(dist.0[l], self.weight_sum.0[l], radius);
+        }
         let mut fits = [None; LANES];
         for (l, fit) in fits.iter_mut().enumerate() {
             if self.valid[l] {
@@ -213,7 +215,7 @@ impl LaneLines {
                     error: self.error.0[l],
                     normal: [self.normal[0].0[l], self.normal[1].0[l]],
                     centre: [self.centre[0].0[l], self.centre[1].0[l]],
-                    short_radius: short_radius.0[l],
+                    short_radius: short[l],
                 });
             }
         }
@@ -229,9 +231,7 @@ fn lines(m: &[F32x8; 6], radius: f32) -> LaneLines {
     let mut valid = [false; LANES];
     for l in 0..LANES {
         let line = Line::of_moments_unchecked(&std::array::from_fn(|q| m[q].0[l]), radius);
-        // The test of Line::of_moments, negated: Σ w is a sum of finite
-        // products, never NaN.
-        valid[l] = m[0].0[l] > f32::EPSILON;
+        valid[l] = has_weights(m[0].0[l]);
         let keep = |v: f32| if valid[l] { v } else { 0.0 };
         let values = [
             line.error,

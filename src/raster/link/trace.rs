@@ -100,22 +100,16 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
 /// The usable pixels (those of `open` above −∞, which hold their L) in the
 /// order chains grow from them: by falling L, ties by index.
 fn seed_order(open: &[f32]) -> Vec<usize> {
-    let seeds = (0..open.len()).filter(|&i| open[i] > f32::NEG_INFINITY);
-    if u32::try_from(open.len()).is_err() {
-        let mut seeds: Vec<usize> = seeds.collect();
-        seeds.sort_unstable_by(|&a, &b| open[b].total_cmp(&open[a]).then(a.cmp(&b)));
-        return seeds;
-    }
-    // One u64 per seed, which sorts as (L falling, index rising): the sort
-    // compares plain integers instead of reading L through the indices. No
-    // two keys are equal, so the unstable sort gives the one order there is.
-    let mut keys: Vec<u64> = seeds
-        .map(|i| u64::from(!total_order_key(open[i])) << 32 | i as u64)
+    // Sorted as integer pairs (L's order key, reversed; the index), so that
+    // the sort compares plain integers instead of reading L through the
+    // indices. No two pairs are equal, so the unstable sort gives the one
+    // order there is.
+    let mut keys: Vec<(u32, usize)> = (0..open.len())
+        .filter(|&i| open[i] > f32::NEG_INFINITY)
+        .map(|i| (!total_order_key(open[i]), i))
         .collect();
     keys.sort_unstable();
-    keys.into_iter()
-        .map(|k| (k & u64::from(u32::MAX)) as usize)
-        .collect()
+    keys.into_iter().map(|(_, i)| i).collect()
 }
 
 /// An integer that orders like `f32::total_cmp` orders the floats.
@@ -247,10 +241,10 @@ enum End {
 }
 
 impl Tracer<'_> {
-    /// Claims pixel `q` for the chain being traced, with the ridge pixels right beside
-    /// it across the ridge: where a crest falls exactly between two rows of
-    /// pixels both are ridge pixels, and the second row would otherwise be
-    /// traced as a parallel double of the line.
+    /// Claims pixel `q` for the chain being traced, with the ridge pixels
+    /// right beside it across the ridge: where a crest falls exactly between
+    /// two rows of pixels both are ridge pixels, and the second row would
+    /// otherwise be traced as a parallel double of the line.
     fn claim(&mut self, q: usize) {
         self.claimed[q] = true;
         self.open[q] = f32::NEG_INFINITY;
