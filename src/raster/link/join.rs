@@ -24,8 +24,8 @@ const MIN_PIXELS: usize = 4;
 #[derive(Clone, Copy)]
 struct End {
     chain: usize,
-    /// True for the last pixel, false for the first.
-    tail: bool,
+    /// The end pixel: the chain's first or last.
+    pixel: usize,
     pos: [f32; 2],
     out: [f32; 2],
     normal: [f32; 2],
@@ -59,7 +59,7 @@ pub fn join_ends(chains: Vec<Chain>, ridges: &Ridges, radius: f32) -> Vec<Chain>
             }
             ends.push(End {
                 chain: k,
-                tail,
+                pixel: end,
                 pos: b,
                 out: [d[0] / len, d[1] / len],
                 normal: [-d[1] / len, d[0] / len],
@@ -85,11 +85,10 @@ pub fn join_ends(chains: Vec<Chain>, ridges: &Ridges, radius: f32) -> Vec<Chain>
 
     // Apply them: each chain becomes a sequence of parts; union by list.
     let mut used = vec![false; ends.len()];
-    let mut pixels: Vec<Option<Vec<usize>>> =
-        chains.iter().map(|c| Some(c.pixels.clone())).collect();
     let mut closed: Vec<bool> = chains.iter().map(|c| c.closed).collect();
+    let mut pixels: Vec<Option<Vec<usize>>> = chains.into_iter().map(|c| Some(c.pixels)).collect();
     // Where each original chain's pixels now live, and whether reversed.
-    let mut home: Vec<usize> = (0..chains.len()).collect();
+    let mut home: Vec<usize> = (0..pixels.len()).collect();
     let find = |home: &mut Vec<usize>, mut k: usize| {
         while home[k] != k {
             home[k] = home[home[k]];
@@ -108,10 +107,7 @@ pub fn join_ends(chains: Vec<Chain>, ridges: &Ridges, radius: f32) -> Vec<Chain>
         };
         // The end pixels must still be ends of their (joined) chains.
         let at_end = |p: &Vec<usize>, q: usize| p.first() == Some(&q) || p.last() == Some(&q);
-        let (qa, qb) = (
-            end_pixel(&chains[ea.chain], ea.tail),
-            end_pixel(&chains[eb.chain], eb.tail),
-        );
+        let (qa, qb) = (ea.pixel, eb.pixel);
         if !at_end(pa, qa) || !at_end(pb, qb) {
             continue;
         }
@@ -212,14 +208,6 @@ impl EndGrid {
     }
 }
 
-fn end_pixel(c: &Chain, tail: bool) -> usize {
-    if tail {
-        c.pixels[c.pixels.len() - 1]
-    } else {
-        c.pixels[0]
-    }
-}
-
 /// The eq. (5) cost of joining two ends, if they face each other closely.
 fn join_cost(a: &End, b: &End, radius: f32) -> Option<f32> {
     let s = [b.pos[0] - a.pos[0], b.pos[1] - a.pos[1]];
@@ -258,7 +246,7 @@ mod tests {
         let ends: Vec<End> = (0..200)
             .map(|k| End {
                 chain: k,
-                tail: false,
+                pixel: k,
                 pos: [((k * 37) % 50) as f32, ((k * 11) % 30) as f32],
                 out: [1.0, 0.0],
                 normal: [0.0, 1.0],

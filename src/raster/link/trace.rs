@@ -29,6 +29,7 @@ use super::super::gradient::norm;
 use super::super::ridge::Ridges;
 use super::join::join_ends;
 use super::Chain;
+use rayon::prelude::*;
 
 /// Thresholds of the tracing.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -70,6 +71,7 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
     // Usable pixels (ridge pixels with L above the floor) hold their L;
     // L is finite, so −∞ marks every other pixel.
     let open: Vec<f32> = (0..n)
+        .into_par_iter()
         .map(|i| {
             if ridges.is_ridge[i] && likelihood[i] > params.floor {
                 likelihood[i]
@@ -100,16 +102,44 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
 /// The usable pixels (those of `open` above −∞, which hold their L) in the
 /// order chains grow from them: by falling L, ties by index.
 fn seed_order(open: &[f32]) -> Vec<usize> {
-    // Sorted as integer pairs (L's order key, reversed; the index), so that
-    // the sort compares plain integers instead of reading L through the
-    // indices. No two pairs are equal, so the unstable sort gives the one
-    // order there is.
-    let mut keys: Vec<(u32, usize)> = (0..open.len())
-        .filter(|&i| open[i] > f32::NEG_INFINITY)
-        .map(|i| (!total_order_key(open[i]), i))
+    // Sorted as integer keys (L's order key, reversed), found in index
+    // order; a stable sort by key then keeps equal keys in index order.
+    let keyed: Vec<(u32, usize)> = open
+        .par_iter()
+        .enumerate()
+        .filter(|&(_, &l)| l > f32::NEG_INFINITY)
+        .map(|(i, &l)| (!total_order_key(l), i))
         .collect();
-    keys.sort_unstable();
-    keys.into_iter().map(|(_, i)| i).collect()
+    radix_sort_by_key(keyed)
+}
+
+/// The indices of `keyed`, stably sorted by key: four passes of a
+/// least-significant-digit radix sort, a byte of the key each (a pass in
+/// which every key has the same byte changes nothing and is skipped).
+/// Linear in the number of pixels, where a comparison sort of the seeds
+/// took a fifth of the tracing.
+fn radix_sort_by_key(mut keyed: Vec<(u32, usize)>) -> Vec<usize> {
+    let mut spare = vec![(0u32, 0usize); keyed.len()];
+    for shift in [0u32, 8, 16, 24] {
+        let digit = |k: u32| ((k >> shift) & 0xff) as usize;
+        let mut starts = [0usize; 257];
+        for &(k, _) in &keyed {
+            starts[digit(k) + 1] += 1;
+        }
+        if starts.iter().any(|&c| c == keyed.len()) {
+            continue;
+        }
+        for d in 0..256 {
+            starts[d + 1] += starts[d];
+        }
+        for &(k, i) in &keyed {
+            let at = &mut starts[digit(k)];
+            spare[*at] = (k, i);
+            *at += 1;
+        }
+        std::mem::swap(&mut keyed, &mut spare);
+    }
+    keyed.into_iter().map(|(_, i)| i).collect()
 }
 
 /// An integer that orders like `f32::total_cmp` orders the floats.
@@ -491,6 +521,25 @@ mod tests {
     fn seeds_go_by_falling_likelihood_then_by_index() {
         let open = [0.5, 0.9, 0.5, f32::NEG_INFINITY, 0.9, 0.7];
         assert_eq!(seed_order(&open), vec![1, 4, 5, 0, 2]);
+    }
+
+    #[test]
+    fn the_radix_sort_orders_as_a_sort_of_key_index_pairs() {
+        // Keys that differ in every byte, many repeated, and one pass (the
+        // top byte of the small keys) in which all would agree.
+        let mut state = 12345u32;
+        let mut next = || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            state
+        };
+        for spread in [u32::MAX, 0xffff, 7] {
+            let keyed: Vec<(u32, usize)> = (0..5000).map(|i| (next() % spread, i)).collect();
+            let mut expected = keyed.clone();
+            expected.sort_unstable();
+            let expected: Vec<usize> = expected.into_iter().map(|(_, i)| i).collect();
+            assert_eq!(radix_sort_by_key(keyed), expected, "spread {spread}");
+        }
+        assert!(radix_sort_by_key(Vec::new()).is_empty());
     }
 
     #[test]
