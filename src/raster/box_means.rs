@@ -37,15 +37,9 @@ impl BoxMeans {
     }
 
     /// Writes into `out` the mean of each plane over the square of
-    /// half-size `r` (rounded) around the pixel nearest (x, y), clipped to
-    /// the image; false (and `out` untouched) when nothing of the square is
-    /// inside.
-    pub fn mean(&self, x: f32, y: f32, r: f32, out: &mut [f64]) -> bool {
-        let whole = |v: f32| v.round() as isize;
-        self.mean_at(whole(x), whole(y), whole(r), out)
-    }
-
-    /// [`BoxMeans::mean`] about the pixel (x, y), with half-size `half`.
+    /// half-size `half` around the pixel (x, y), clipped to the image;
+    /// false (and `out` untouched) when nothing of the square is inside.
+    #[inline]
     pub fn mean_at(&self, x: isize, y: isize, half: isize, out: &mut [f64]) -> bool {
         let clip = |v: isize, n: usize| v.clamp(0, n as isize) as usize;
         let (x0, x1) = (clip(x - half, self.width), clip(x + half + 1, self.width));

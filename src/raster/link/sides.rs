@@ -62,14 +62,16 @@ pub fn side_factors(
     // The ridge pixels whose contrast is measured, with the centres of
     // their two side squares (whole-pixel offsets, so that the squares are
     // symmetric).
-    let measured: Vec<(usize, [f32; 2])> = (0..w * h)
+    let measured: Vec<(usize, [isize; 2])> = (0..w * h)
         .into_par_iter()
         .filter(|&i| ridges.is_ridge[i] && !guided.is_some_and(|g| g[i] > 0.0))
         .map(|i| {
             let [nx, ny] = ridges.normal[i];
-            (i, [(d * nx).round(), (d * ny).round()])
+            (i, [(d * nx).round() as isize, (d * ny).round() as isize])
         })
         .collect();
+    // The squares' half-size in whole pixels, as BoxMeans::mean rounds it.
+    let half = r.round() as isize;
     let mut squares = vec![Some(Squares::default()); measured.len()];
     for plane in planes {
         let means = BoxMeans::new(&[plane], w, h);
@@ -80,11 +82,11 @@ pub fn side_factors(
                 let Some(s) = sq else {
                     return;
                 };
-                let (x, y) = ((i % w) as f32, (i / w) as f32);
+                let (x, y) = ((i % w) as isize, (i / w) as isize);
                 let (mut a, mut b, mut c) = ([0.0f64], [0.0f64], [0.0f64]);
-                if !means.mean(x + ox, y + oy, r, &mut a)
-                    || !means.mean(x - ox, y - oy, r, &mut b)
-                    || !means.mean(x, y, 1.0, &mut c)
+                if !means.mean_at(x + ox, y + oy, half, &mut a)
+                    || !means.mean_at(x - ox, y - oy, half, &mut b)
+                    || !means.mean_at(x, y, 1, &mut c)
                 {
                     *sq = None;
                     return;
