@@ -174,10 +174,16 @@ const NEIGHBOUR_OFFSETS: [(isize, isize); 8] = [
 /// the neighbour's index by the width again.
 pub fn neighbour_steps(i: usize, w: usize, h: usize) -> impl Iterator<Item = (usize, [f32; 2])> {
     let (x, y) = ((i % w) as isize, (i / w) as isize);
+    // Away from the border every neighbour is inside: one test, not eight.
+    let inside = x > 0 && y > 0 && x + 1 < w as isize && y + 1 < h as isize;
     NEIGHBOUR_OFFSETS.into_iter().filter_map(move |(dx, dy)| {
         let (nx, ny) = (x + dx, y + dy);
-        (nx >= 0 && ny >= 0 && nx < w as isize && ny < h as isize)
-            .then(|| (ny as usize * w + nx as usize, [dx as f32, dy as f32]))
+        (inside || (nx >= 0 && ny >= 0 && nx < w as isize && ny < h as isize)).then(|| {
+            (
+                i.wrapping_add_signed(dy * w as isize + dx),
+                [dx as f32, dy as f32],
+            )
+        })
     })
 }
 
@@ -293,6 +299,28 @@ mod tests {
             low: 0.0,
             bridge_radius: 7.0,
             bridge_cost: 7.0,
+        }
+    }
+
+    #[test]
+    fn neighbour_steps_are_the_eight_neighbours_inside_in_scan_order() {
+        // Every pixel of a 5 × 4 image, corners, edges and inside, against
+        // the neighbours found by coordinates.
+        let (w, h) = (5usize, 4usize);
+        for i in 0..w * h {
+            let (x, y) = ((i % w) as isize, (i / w) as isize);
+            let mut expected = Vec::new();
+            for dy in -1..=1isize {
+                for dx in -1..=1isize {
+                    let (nx, ny) = (x + dx, y + dy);
+                    let inside = (0..w as isize).contains(&nx) && (0..h as isize).contains(&ny);
+                    if (dx, dy) != (0, 0) && inside {
+                        expected.push(((ny * w as isize + nx) as usize, [dx as f32, dy as f32]));
+                    }
+                }
+            }
+            let got: Vec<(usize, [f32; 2])> = neighbour_steps(i, w, h).collect();
+            assert_eq!(got, expected, "pixel {i}");
         }
     }
 
