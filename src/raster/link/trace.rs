@@ -126,7 +126,7 @@ fn radix_sort_by_key(mut keyed: Vec<(u32, usize)>) -> Vec<usize> {
         for &(k, _) in &keyed {
             starts[digit(k) + 1] += 1;
         }
-        if starts.iter().any(|&c| c == keyed.len()) {
+        if starts.contains(&keyed.len()) {
             continue;
         }
         for d in 0..256 {
