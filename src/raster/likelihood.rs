@@ -83,22 +83,87 @@ pub struct Accumulator<'a> {
 /// `fit` along n_i; pixel centres are sampled.
 #[inline(always)]
 pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32, weight: f32) {
+    let reach = Reach::of(fit, h);
+    splat_within(acc, px, py, fit, h, &reach, weight);
+}
+
+/// What bounds a splat's ellipse besides its centre: its half-extents in y
+/// and x and 1/s², the square roots and the division of a splat. Made for
+/// eight fits at once by [`Reach::of_lanes`] (one vector root for eight),
+/// with the same bits as [`Reach::of`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reach {
+    /// Half the height of the ellipse's bounding box.
+    pub ey: f32,
+    /// Half its width.
+    pub ex: f32,
+    /// 1/s², s the short radius.
+    pub inv_s2: f32,
+}
+
+impl Reach {
+    /// The reach of the ellipse of `fit` with long radius `h`.
+    #[inline(always)]
+    pub fn of(fit: &LineFit, h: f32) -> Reach {
+        let [nx, ny] = fit.normal;
+        let (tx, ty) = (-ny, nx);
+        let s = fit.short_radius;
+        Reach {
+            ey: (h * h * ty * ty + s * s * ny * ny).sqrt(),
+            ex: (h * h * tx * tx + s * s * nx * nx).sqrt(),
+            inv_s2: 1.0 / (s * s),
+        }
+    }
+
+    /// [`Reach::of`] of eight fits, lane by lane; a lane with no fit gets
+    /// the reach of a unit circle's fit (which no splat uses).
+    #[inline(always)]
+    pub fn of_lanes(fits: [Option<&LineFit>; 8], h: f32) -> [Reach; 8] {
+        let (mut nx, mut ny, mut s) = ([1.0f32; 8], [0.0f32; 8], [1.0f32; 8]);
+        for (l, fit) in fits.iter().enumerate() {
+            if let Some(f) = fit {
+                (nx[l], ny[l], s[l]) = (f.normal[0], f.normal[1], f.short_radius);
+            }
+        }
+        let (nx, ny, s) = (Lanes(nx), Lanes(ny), Lanes(s));
+        let (tx, ty) = (ny * Lanes::splat(-1.0), nx);
+        let hh = Lanes::splat(h * h);
+        let ey = (hh * ty * ty + s * s * ny * ny).sqrt();
+        let ex = (hh * tx * tx + s * s * nx * nx).sqrt();
+        let inv_s2 = Lanes::splat(1.0) / (s * s);
+        std::array::from_fn(|l| Reach {
+            ey: ey.0[l],
+            ex: ex.0[l],
+            inv_s2: inv_s2.0[l],
+        })
+    }
+}
+
+/// [`splat`] with the fit's [`Reach`] already made.
+#[inline(always)]
+pub fn splat_within(
+    acc: &mut Accumulator,
+    px: usize,
+    py: usize,
+    fit: &LineFit,
+    h: f32,
+    reach: &Reach,
+    weight: f32,
+) {
     let [nx, ny] = fit.normal;
     let (tx, ty) = (-ny, nx);
-    let s = fit.short_radius;
     let cx = px as f32 + fit.centre[0];
     let cy = py as f32 + fit.centre[1];
-    let ey = (h * h * ty * ty + s * s * ny * ny).sqrt();
+    let Reach { ey, ex, inv_s2 } = *reach;
     let y0 = ceil_i32(cy - ey).max(acc.y0).max(0);
     let y1 = floor_i32(cy + ey)
         .min(acc.y0 + acc.rows - 1)
         .min(acc.image_height - 1);
-    let (inv_h2, inv_s2) = (1.0 / (h * h), 1.0 / (s * s));
+    let inv_h2 = 1.0 / (h * h);
     // The ellipse's bounding box in x; every row is evaluated over the same
     // whole number of eight-pixel blocks from its left edge, which keeps
     // the loop free of branches that depend on the row. Pixels of the box
     // outside the ellipse have r ≥ 1, where φ = 0: they add exactly 0.
-    let ex = (h * h * tx * tx + s * s * nx * nx).sqrt();
     let x0 = ceil_i32(cx - ex).max(0);
     let x1 = floor_i32(cx + ex).min(acc.width as i32 - 1);
     if x0 > x1 || y0 > y1 {
@@ -173,6 +238,32 @@ mod tests {
         };
         splat(&mut acc, px, py, fit, radius, weight);
         move |x, y| buf[y * stride + x]
+    }
+
+    #[test]
+    fn the_reach_of_eight_fits_at_once_is_each_fit_s_own() {
+        // Normals round the circle (axis-aligned ones among them, whose
+        // tangent has a zero coordinate), short radii from the clamp's 1 up
+        // to h, and two lanes with no fit.
+        let fits: Vec<Option<LineFit>> = (0..8)
+            .map(|l| {
+                let angle = l as f32 * 0.785_398_2 + if l % 3 == 0 { 0.0 } else { 0.1 };
+                (l % 4 != 3).then(|| LineFit {
+                    error: 0.2,
+                    normal: [angle.cos(), angle.sin()],
+                    centre: [0.1, -0.2],
+                    short_radius: 1.0 + 0.77 * l as f32,
+                })
+            })
+            .collect();
+        for h in [3.0f32, 7.0, 5.5] {
+            let lanes = Reach::of_lanes(std::array::from_fn(|l| fits[l].as_ref()), h);
+            for (fit, reach) in fits.iter().zip(lanes) {
+                if let Some(fit) = fit {
+                    assert_eq!(reach, Reach::of(fit, h), "{fit:?} at h = {h}");
+                }
+            }
+        }
     }
 
     #[test]
