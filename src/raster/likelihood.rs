@@ -247,7 +247,8 @@ mod tests {
         // to h, and two lanes with no fit.
         let fits: Vec<Option<LineFit>> = (0..8)
             .map(|l| {
-                let angle = l as f32 * 0.785_398_2 + if l % 3 == 0 { 0.0 } else { 0.1 };
+                let angle =
+                    l as f32 * std::f32::consts::FRAC_PI_4 + if l % 3 == 0 { 0.0 } else { 0.1 };
                 (l % 4 != 3).then(|| LineFit {
                     error: 0.2,
                     normal: [angle.cos(), angle.sin()],
