@@ -69,7 +69,7 @@ fn main() {
     });
     lap("sides", ms);
     let (ms, surround) = median_ms(repeats, || {
-        link::salience::Surround::new(&r, &f.likelihood, opts.large_kernel)
+        link::salience::surround(&r, &f.likelihood, opts.large_kernel)
     });
     println!("{:>12}: {ms:7.1} ms (within linking)", "surround");
     let trace = link::trace::TraceParams {
@@ -84,9 +84,7 @@ fn main() {
     let (ms, _) = median_ms(repeats, || {
         chains
             .iter()
-            .map(|c| {
-                link::salience::salience(&c.pixels, &f.likelihood, |i| surround.at(i), Some(&sides))
-            })
+            .map(|c| link::salience::salience(&c.pixels, &f.likelihood, &surround, Some(&sides)))
             .sum::<f32>()
     });
     println!("{:>12}: {ms:7.1} ms (within linking)", "salience");

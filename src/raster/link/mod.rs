@@ -133,19 +133,16 @@ pub fn link_with<'a>(
             }
         },
         || {
-            let surround = salience::Surround::new(ridges, likelihood, params.bridge);
+            let surround = salience::surround(ridges, likelihood, params.bridge);
             (surround, sides())
         },
     );
     let sides = sides.as_deref();
-    let salience_of =
-        |p: &PixelPath| salience::salience(&p.pixels, likelihood, |i| surround.at(i), sides);
+    let salience_of = |p: &PixelPath| salience::salience(&p.pixels, likelihood, &surround, sides);
     match traced {
         Traced::Chains(chains) => {
-            // Each chain's salience reads the surround of its own pixels
-            // only; the chains are independent, so both cores share them.
             let (paths, salience) = chains
-                .into_par_iter()
+                .into_iter()
                 .map(|c| {
                     let p = PixelPath {
                         pixels: c.pixels,
@@ -164,7 +161,7 @@ pub fn link_with<'a>(
         }
         Traced::Clusters(clusters) => {
             let paths = paper_paths(&clusters, ridges);
-            let salience = paths.par_iter().map(salience_of).collect();
+            let salience = paths.iter().map(salience_of).collect();
             Linked {
                 clusters,
                 paths,

@@ -23,6 +23,7 @@
 
 use super::super::box_means::BoxMeans;
 use super::super::ridge::Ridges;
+use rayon::prelude::*;
 
 /// Length, in pixels, at which a stroke's length factor reaches 1 − 1/e: a
 /// short fragment counts for less than a long contour of the same strength,
@@ -44,46 +45,30 @@ pub const SURROUND_RADIUS: f32 = 1.5;
 /// level-of-detail range 0.04…0.30 spans dense to sparse drawings.
 pub const SALIENCE_GAIN: f32 = 2.0;
 
-/// The surround of any pixel: the mean likelihood of the ridge pixels in
-/// the square of radius ⌊[`SURROUND_RADIUS`] · h_b⌋ around it, the square
-/// clipped at the image's border (and the mean taken over the pixels
-/// inside). One summed-area table, linear in the number of pixels; a
-/// pixel's mean is read from it when asked, so that only the pixels of
-/// strokes are ever averaged.
-pub struct Surround {
-    means: BoxMeans,
-    radius: isize,
-    width: usize,
-}
-
-impl Surround {
-    /// The surround of the ridges of `likelihood`, with h_b = `large_kernel`.
-    pub fn new(ridges: &Ridges, likelihood: &[f32], large_kernel: f32) -> Surround {
-        let (w, h) = (ridges.width, ridges.height);
-        let r = (SURROUND_RADIUS * large_kernel).floor().max(1.0);
-        // L on the ridge pixels, 0 elsewhere, summed without making the plane.
-        let on_ridges = |i: usize| {
-            if ridges.is_ridge[i] {
-                likelihood[i]
-            } else {
-                0.0
-            }
-        };
-        Surround {
-            means: BoxMeans::of_values(w, h, on_ridges),
-            radius: r as isize,
-            width: w,
+/// The surround of every pixel: the mean likelihood of the ridge pixels in
+/// the square of radius ⌊[`SURROUND_RADIUS`] · `large_kernel`⌋ around it,
+/// the square clipped at the image's border (and the mean taken over the
+/// pixels inside). One summed-area table: linear in the number of pixels.
+pub fn surround(ridges: &Ridges, likelihood: &[f32], large_kernel: f32) -> Vec<f32> {
+    let (w, h) = (ridges.width, ridges.height);
+    let r = (SURROUND_RADIUS * large_kernel).floor().max(1.0);
+    // L on the ridge pixels, 0 elsewhere, summed without making the plane.
+    let on_ridges = |i: usize| {
+        if ridges.is_ridge[i] {
+            likelihood[i]
+        } else {
+            0.0
         }
-    }
-
-    /// The surround of pixel `i` (row-major).
-    pub fn at(&self, i: usize) -> f32 {
-        let w = self.width;
-        let mut mean = [0.0f64];
-        self.means
-            .mean_at((i % w) as isize, (i / w) as isize, self.radius, &mut mean);
-        mean[0] as f32
-    }
+    };
+    let means = BoxMeans::of_values(w, h, on_ridges);
+    (0..w * h)
+        .into_par_iter()
+        .map(|i| {
+            let mut mean = [0.0f64];
+            means.mean_at((i % w) as isize, (i / w) as isize, r as isize, &mut mean);
+            mean[0] as f32
+        })
+        .collect()
 }
 
 /// Salience of a stroke over `pixels` (see the module): its mean likelihood
@@ -93,7 +78,7 @@ impl Surround {
 pub fn salience(
     pixels: &[usize],
     likelihood: &[f32],
-    surround: impl Fn(usize) -> f32,
+    surround: &[f32],
     sides: Option<&[f32]>,
 ) -> f32 {
     if pixels.is_empty() {
@@ -101,7 +86,7 @@ pub fn salience(
     }
     let n = pixels.len() as f32;
     let mean = pixels.iter().map(|&i| likelihood[i]).sum::<f32>() / n;
-    let around = pixels.iter().map(|&i| surround(i)).sum::<f32>() / n;
+    let around = pixels.iter().map(|&i| surround[i]).sum::<f32>() / n;
     let contrast = (mean - SURROUND_WEIGHT * around).max(0.0);
     let side = sides.map_or(1.0, |f| pixels.iter().map(|&i| f[i]).sum::<f32>() / n);
     SALIENCE_GAIN * contrast * (1.0 - (-n / SALIENCE_LENGTH).exp()) * side
@@ -132,16 +117,10 @@ mod tests {
         let quiet = vec![0.0; 100];
         let long: Vec<usize> = (0..60).collect();
         let short: Vec<usize> = (0..8).collect();
-        assert!(
-            salience(&long, &strong, |i| quiet[i], None)
-                > salience(&long, &weak, |i| quiet[i], None)
-        );
-        assert!(
-            salience(&long, &strong, |i| quiet[i], None)
-                > salience(&short, &strong, |i| quiet[i], None)
-        );
-        assert!(salience(&long, &strong, |i| quiet[i], None) < SALIENCE_GAIN * 0.8);
-        assert_eq!(salience(&[], &strong, |i| quiet[i], None), 0.0);
+        assert!(salience(&long, &strong, &quiet, None) > salience(&long, &weak, &quiet, None));
+        assert!(salience(&long, &strong, &quiet, None) > salience(&short, &strong, &quiet, None));
+        assert!(salience(&long, &strong, &quiet, None) < SALIENCE_GAIN * 0.8);
+        assert_eq!(salience(&[], &strong, &quiet, None), 0.0);
     }
 
     #[test]
@@ -151,9 +130,9 @@ mod tests {
         let quiet = vec![0.0; 100];
         let busy = vec![0.1; 100];
         let texture = vec![0.2; 100];
-        let alone = salience(&line, &l, |i| quiet[i], None);
-        assert!(salience(&line, &l, |i| busy[i], None) < alone);
-        assert_eq!(salience(&line, &l, |i| texture[i], None), 0.0);
+        let alone = salience(&line, &l, &quiet, None);
+        assert!(salience(&line, &l, &busy, None) < alone);
+        assert_eq!(salience(&line, &l, &texture, None), 0.0);
     }
 
     #[test]
@@ -161,14 +140,14 @@ mod tests {
         let l = vec![0.5; 100];
         let quiet = vec![0.0; 100];
         let line: Vec<usize> = (0..60).collect();
-        let plain = salience(&line, &l, |i| quiet[i], None);
+        let plain = salience(&line, &l, &quiet, None);
         let even = vec![1.0; 100];
-        assert_eq!(salience(&line, &l, |i| quiet[i], Some(&even)), plain);
+        assert_eq!(salience(&line, &l, &quiet, Some(&even)), plain);
         // Half the stroke at factor 2, half at 0: a mean of 1.
         let halves: Vec<f32> = (0..100).map(|i| if i < 30 { 2.0 } else { 0.0 }).collect();
-        assert!((salience(&line, &l, |i| quiet[i], Some(&halves)) - plain).abs() < 1e-6);
+        assert!((salience(&line, &l, &quiet, Some(&halves)) - plain).abs() < 1e-6);
         let texture = vec![0.25; 100];
-        assert!((salience(&line, &l, |i| quiet[i], Some(&texture)) - 0.25 * plain).abs() < 1e-6);
+        assert!((salience(&line, &l, &quiet, Some(&texture)) - 0.25 * plain).abs() < 1e-6);
     }
 
     #[test]
@@ -180,13 +159,13 @@ mod tests {
         let mut l = vec![0.9; w * h];
         l[centre] = 0.49;
         l[centre + 1] = 0.49;
-        let s = Surround::new(&r, &l, 2.0);
+        let s = surround(&r, &l, 2.0);
         // Only ridge pixels count: the 0.9 elsewhere is not in the mean.
-        assert!((s.at(centre) - 0.98 / 49.0).abs() < 1e-6);
+        assert!((s[centre] - 0.98 / 49.0).abs() < 1e-6);
         // 4 px right of the centre, the square still holds centre + 1 only.
-        assert!((s.at(centre + 4) - 0.49 / 49.0).abs() < 1e-6);
-        assert_eq!(s.at(centre + 5), 0.0);
+        assert!((s[centre + 4] - 0.49 / 49.0).abs() < 1e-6);
+        assert_eq!(s[centre + 5], 0.0);
         // At the corner the square is clipped to 4×4 pixels.
-        assert_eq!(s.at(0), 0.0);
+        assert_eq!(s[0], 0.0);
     }
 }

@@ -62,12 +62,12 @@ pub fn side_factors(
     // The ridge pixels whose contrast is measured, with the centres of
     // their two side squares (whole-pixel offsets, so that the squares are
     // symmetric).
-    let measured: Vec<(usize, [isize; 2])> = (0..w * h)
+    let measured: Vec<(usize, [i32; 2])> = (0..w * h)
         .into_par_iter()
         .filter(|&i| ridges.is_ridge[i] && !guided.is_some_and(|g| g[i] > 0.0))
         .map(|i| {
             let [nx, ny] = ridges.normal[i];
-            (i, [(d * nx).round() as isize, (d * ny).round() as isize])
+            (i, [(d * nx).round() as i32, (d * ny).round() as i32])
         })
         .collect();
     // The squares' half-size in whole pixels, as BoxMeans::mean rounds it.
@@ -83,6 +83,7 @@ pub fn side_factors(
                     return;
                 };
                 let (x, y) = ((i % w) as isize, (i / w) as isize);
+                let (ox, oy) = (ox as isize, oy as isize);
                 let (mut a, mut b, mut c) = ([0.0f64], [0.0f64], [0.0f64]);
                 if !means.mean_at(x + ox, y + oy, half, &mut a)
                     || !means.mean_at(x - ox, y - oy, half, &mut b)

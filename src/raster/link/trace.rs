@@ -102,44 +102,43 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
 /// The usable pixels (those of `open` above −∞, which hold their L) in the
 /// order chains grow from them: by falling L, ties by index.
 fn seed_order(open: &[f32]) -> Vec<usize> {
-    // Sorted as integer keys (L's order key, reversed), found in index
-    // order; a stable sort by key then keeps equal keys in index order.
-    let keyed: Vec<(u32, usize)> = open
-        .par_iter()
-        .enumerate()
-        .filter(|&(_, &l)| l > f32::NEG_INFINITY)
-        .map(|(i, &l)| (!total_order_key(l), i))
+    // Found in index order; a stable sort by L's order key (reversed) then
+    // keeps equal keys in index order.
+    let usable: Vec<usize> = (0..open.len())
+        .filter(|&i| open[i] > f32::NEG_INFINITY)
         .collect();
-    radix_sort_by_key(keyed)
+    radix_sort_by_key(usable, |i| !total_order_key(open[i]))
 }
 
-/// The indices of `keyed`, stably sorted by key: four passes of a
-/// least-significant-digit radix sort, a byte of the key each (a pass in
-/// which every key has the same byte changes nothing and is skipped).
-/// Linear in the number of pixels, where a comparison sort of the seeds
-/// took a fifth of the tracing.
-fn radix_sort_by_key(mut keyed: Vec<(u32, usize)>) -> Vec<usize> {
-    let mut spare = vec![(0u32, 0usize); keyed.len()];
+/// `items`, stably sorted by `key`: four passes of a least-significant-
+/// digit radix sort, a byte of the key each (a pass in which every key has
+/// the same byte changes nothing and is skipped). Linear in the number of
+/// items, where a comparison sort of the seeds took a fifth of the
+/// tracing; one spare list of the same size, and the keys made again in
+/// each pass rather than kept beside the items, so that it needs no more
+/// memory than sorting (key, index) pairs in place did.
+fn radix_sort_by_key(mut items: Vec<usize>, key: impl Fn(usize) -> u32) -> Vec<usize> {
+    let mut spare = vec![0usize; items.len()];
     for shift in [0u32, 8, 16, 24] {
-        let digit = |k: u32| ((k >> shift) & 0xff) as usize;
+        let digit = |i: usize| ((key(i) >> shift) & 0xff) as usize;
         let mut starts = [0usize; 257];
-        for &(k, _) in &keyed {
-            starts[digit(k) + 1] += 1;
+        for &i in &items {
+            starts[digit(i) + 1] += 1;
         }
-        if starts.contains(&keyed.len()) {
+        if starts.contains(&items.len()) {
             continue;
         }
         for d in 0..256 {
             starts[d + 1] += starts[d];
         }
-        for &(k, i) in &keyed {
-            let at = &mut starts[digit(k)];
-            spare[*at] = (k, i);
+        for &i in &items {
+            let at = &mut starts[digit(i)];
+            spare[*at] = i;
             *at += 1;
         }
-        std::mem::swap(&mut keyed, &mut spare);
+        std::mem::swap(&mut items, &mut spare);
     }
-    keyed.into_iter().map(|(_, i)| i).collect()
+    items
 }
 
 /// An integer that orders like `f32::total_cmp` orders the floats.
@@ -533,13 +532,14 @@ mod tests {
             state
         };
         for spread in [u32::MAX, 0xffff, 7] {
-            let keyed: Vec<(u32, usize)> = (0..5000).map(|i| (next() % spread, i)).collect();
-            let mut expected = keyed.clone();
+            let keys: Vec<u32> = (0..5000).map(|_| next() % spread).collect();
+            let mut expected: Vec<(u32, usize)> = keys.iter().copied().zip(0..).collect();
             expected.sort_unstable();
             let expected: Vec<usize> = expected.into_iter().map(|(_, i)| i).collect();
-            assert_eq!(radix_sort_by_key(keyed), expected, "spread {spread}");
+            let sorted = radix_sort_by_key((0..keys.len()).collect(), |i| keys[i]);
+            assert_eq!(sorted, expected, "spread {spread}");
         }
-        assert!(radix_sort_by_key(Vec::new()).is_empty());
+        assert!(radix_sort_by_key(Vec::new(), |_| 0).is_empty());
     }
 
     #[test]
