@@ -10,7 +10,7 @@
 use super::fit::Kernels;
 use super::fit_block::{fit_block, BlockScratch, PaddedGradient, LANES};
 use super::gradient::Gradient;
-use super::likelihood::{splat_within, Accumulator, Reach, SPLAT_LANES};
+use super::likelihood::{splat, Accumulator, Reach, SPLAT_LANES};
 use super::simd::{self, Isa};
 use rayon::prelude::*;
 
@@ -214,8 +214,8 @@ fn compute_band(setup: &BandSetup, band: usize) -> Band {
             }
             let fits = fit_block(padded, kernels, offsets, (x0, y), &mut scratch);
             // The splats' square roots and divisions, eight lanes at once.
-            let reach_d = Reach::of_lanes(std::array::from_fn(|l| fits[l].0.as_ref()), hd);
-            let reach_b = Reach::of_lanes(std::array::from_fn(|l| fits[l].1.as_ref()), hb);
+            let reach_d = Reach::of_lanes::<LANES>(std::array::from_fn(|l| fits[l].0.as_ref()), hd);
+            let reach_b = Reach::of_lanes::<LANES>(std::array::from_fn(|l| fits[l].1.as_ref()), hb);
             let lanes = row.iter().zip(fits).zip(reach_d.iter().zip(&reach_b));
             for (x, ((&g, (fd, fb)), (rd, rb))) in (x0..).zip(lanes) {
                 if g == 0.0 {
@@ -230,13 +230,13 @@ fn compute_band(setup: &BandSetup, band: usize) -> Band {
                 if let Some(fit) = fd {
                     let weight = (1.0 - b) * g * (1.0 - ed) * inv_hb2; // eqs. (7), (9)
                     if weight > 0.0 {
-                        splat_within(&mut accum, x, y, &fit, hd, rd, weight);
+                        splat(&mut accum, x, y, &fit, hd, rd, weight);
                     }
                 }
                 if let Some(fit) = fb {
                     let weight = b * g * (1.0 - eb) * inv_hb2; // eqs. (8), (9)
                     if weight > 0.0 {
-                        splat_within(&mut accum, x, y, &fit, hb, rb, weight);
+                        splat(&mut accum, x, y, &fit, hb, rb, weight);
                     }
                 }
             }

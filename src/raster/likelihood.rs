@@ -76,21 +76,10 @@ pub struct Accumulator<'a> {
     pub image_height: i32,
 }
 
-/// Adds `weight` · L_i(x, h) of eq. (3) to every pixel x inside K'_i of the
-/// pixel (px, py):
-/// L_i(x, h) = φ_i(x − c_i) · (h² − ((x − c_i)·n_i)²) / h².
-/// The ellipse has the long radius h along the line and the short radius of
-/// `fit` along n_i; pixel centres are sampled.
-#[inline(always)]
-pub fn splat(acc: &mut Accumulator, px: usize, py: usize, fit: &LineFit, h: f32, weight: f32) {
-    let reach = Reach::of(fit, h);
-    splat_within(acc, px, py, fit, h, &reach, weight);
-}
-
 /// What bounds a splat's ellipse besides its centre: its half-extents in y
 /// and x and 1/s², the square roots and the division of a splat. Made for
-/// eight fits at once by [`Reach::of_lanes`] (one vector root for eight),
-/// with the same bits as [`Reach::of`].
+/// the eight fits of a block at once by [`Reach::of_lanes`] (one vector
+/// root for eight).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reach {
     /// Half the height of the ellipse's bounding box.
@@ -105,27 +94,22 @@ impl Reach {
     /// The reach of the ellipse of `fit` with long radius `h`.
     #[inline(always)]
     pub fn of(fit: &LineFit, h: f32) -> Reach {
-        let [nx, ny] = fit.normal;
-        let (tx, ty) = (-ny, nx);
-        let s = fit.short_radius;
-        Reach {
-            ey: (h * h * ty * ty + s * s * ny * ny).sqrt(),
-            ex: (h * h * tx * tx + s * s * nx * nx).sqrt(),
-            inv_s2: 1.0 / (s * s),
-        }
+        Reach::of_lanes([Some(fit)], h)[0]
     }
 
-    /// [`Reach::of`] of eight fits, lane by lane; a lane with no fit gets
-    /// the reach of a unit circle's fit (which no splat uses).
+    /// [`Reach::of`] of N fits, lane by lane (each lane's bits those of its
+    /// fit alone); a lane with no fit gets the reach of a unit circle's
+    /// fit, which no splat uses.
     #[inline(always)]
-    pub fn of_lanes(fits: [Option<&LineFit>; 8], h: f32) -> [Reach; 8] {
-        let (mut nx, mut ny, mut s) = ([1.0f32; 8], [0.0f32; 8], [1.0f32; 8]);
+    pub fn of_lanes<const N: usize>(fits: [Option<&LineFit>; N], h: f32) -> [Reach; N] {
+        let (mut nx, mut ny, mut s) = ([1.0f32; N], [0.0f32; N], [1.0f32; N]);
         for (l, fit) in fits.iter().enumerate() {
             if let Some(f) = fit {
                 (nx[l], ny[l], s[l]) = (f.normal[0], f.normal[1], f.short_radius);
             }
         }
         let (nx, ny, s) = (Lanes(nx), Lanes(ny), Lanes(s));
+        // The tangent (−n_y, n_x).
         let (tx, ty) = (ny * Lanes::splat(-1.0), nx);
         let hh = Lanes::splat(h * h);
         let ey = (hh * ty * ty + s * s * ny * ny).sqrt();
@@ -139,9 +123,14 @@ impl Reach {
     }
 }
 
-/// [`splat`] with the fit's [`Reach`] already made.
+/// Adds `weight` · L_i(x, h) of eq. (3) to every pixel x inside K'_i of the
+/// pixel (px, py):
+/// L_i(x, h) = φ_i(x − c_i) · (h² − ((x − c_i)·n_i)²) / h².
+/// The ellipse has the long radius h along the line and the short radius of
+/// `fit` along n_i; pixel centres are sampled. `reach` is [`Reach::of`]
+/// the fit (made for eight fits at once in the fields).
 #[inline(always)]
-pub fn splat_within(
+pub fn splat(
     acc: &mut Accumulator,
     px: usize,
     py: usize,
@@ -236,7 +225,15 @@ mod tests {
             rows: h as i32,
             image_height: h as i32,
         };
-        splat(&mut acc, px, py, fit, radius, weight);
+        splat(
+            &mut acc,
+            px,
+            py,
+            fit,
+            radius,
+            &Reach::of(fit, radius),
+            weight,
+        );
         move |x, y| buf[y * stride + x]
     }
 
@@ -258,10 +255,19 @@ mod tests {
             })
             .collect();
         for h in [3.0f32, 7.0, 5.5] {
-            let lanes = Reach::of_lanes(std::array::from_fn(|l| fits[l].as_ref()), h);
+            let lanes = Reach::of_lanes::<8>(std::array::from_fn(|l| fits[l].as_ref()), h);
             for (fit, reach) in fits.iter().zip(lanes) {
                 if let Some(fit) = fit {
-                    assert_eq!(reach, Reach::of(fit, h), "{fit:?} at h = {h}");
+                    // What the scalar splat computed before the lanes.
+                    let ([nx, ny], s) = (fit.normal, fit.short_radius);
+                    let (tx, ty) = (-ny, nx);
+                    let scalar = Reach {
+                        ey: (h * h * ty * ty + s * s * ny * ny).sqrt(),
+                        ex: (h * h * tx * tx + s * s * nx * nx).sqrt(),
+                        inv_s2: 1.0 / (s * s),
+                    };
+                    assert_eq!(reach, scalar, "{fit:?} at h = {h}");
+                    assert_eq!(Reach::of(fit, h), scalar, "{fit:?} at h = {h}");
                 }
             }
         }

@@ -70,7 +70,7 @@ pub fn side_factors(
             (i, [(d * nx).round() as i32, (d * ny).round() as i32])
         })
         .collect();
-    // The squares' half-size in whole pixels, as BoxMeans::mean rounds it.
+    // The squares' half-size in whole pixels (the nearest to r).
     let half = r.round() as isize;
     let mut squares = vec![Some(Squares::default()); measured.len()];
     for plane in planes {
