@@ -135,12 +135,15 @@ pub fn fit_block(
     let (os, ol) = offsets[..n].split_at(ns);
     let (ts, tl) = kernels.terms[..n].split_at(ns);
     accumulate(grad, centre, u, (os, ts, ws), &mut m);
+    // The small fits are finished before the large kernel's sums begin:
+    // their lines held in registers across that loop left it too few for
+    // its own sums, which then went through memory at every offset.
     let small = lines(&m, kernels.small_radius);
+    let small_dist = distance_sums(&small, ws, kernels);
+    let small = small.fits(small_dist, kernels.small_radius);
     accumulate(grad, centre, u, (ol, tl, wl), &mut m);
     let large = lines(&m, kernels.large_radius);
-    let small_dist = distance_sums(&small, &weights[..ns], kernels);
     let large_dist = distance_sums(&large, weights, kernels);
-    let small = small.fits(small_dist, kernels.small_radius);
     let large = large.fits(large_dist, kernels.large_radius);
     let mut fits = [(None, None); LANES];
     for (l, fit) in fits.iter_mut().enumerate() {
@@ -172,6 +175,9 @@ fn accumulate(
         &grad.dir_x[window.clone()],
         &grad.dir_y[window],
     );
+    // The sums in a local copy: summed through `m` itself, half of them
+    // were read from and written back to memory at every offset.
+    let mut sums = *m;
     for ((&off, t), wk) in offsets.iter().zip(terms).zip(weights) {
         let at = reach.wrapping_add_signed(off).min(span);
         let gm = PaddedGradient::lanes(mag, at);
@@ -179,10 +185,11 @@ fn accumulate(
         let gy = PaddedGradient::lanes(dir_y, at);
         let w = gm * (ux * gx + uy * gy).max_zero(); // eq. (2)
         *wk = w;
-        for (mq, &tq) in m.iter_mut().zip(t) {
+        for (mq, &tq) in sums.iter_mut().zip(t) {
             *mq = *mq + w * F32x8::splat(tq);
         }
     }
+    *m = std::hint::black_box(sums);
 }
 
 /// The lines of [`LANES`] pixels, one lane each, kept apart by quantity
@@ -262,8 +269,11 @@ fn lines(m: &[F32x8; 6], radius: f32) -> LaneLines {
 #[inline(always)]
 fn distance_sums(lines: &LaneLines, weights: &[F32x8], kernels: &Kernels) -> F32x8 {
     let ([nx, ny], offset) = (lines.normal, lines.offset);
+    // The offsets cut to the weights' length once, so that the reads below
+    // need no bounds checks of their own.
+    let (dx, dy) = (&kernels.dx[..weights.len()], &kernels.dy[..weights.len()]);
     let term = |w: F32x8, k: usize| {
-        let (dx, dy) = (F32x8::splat(kernels.dx[k]), F32x8::splat(kernels.dy[k]));
+        let (dx, dy) = (F32x8::splat(dx[k]), F32x8::splat(dy[k]));
         w * (nx * dx + ny * dy - offset).abs()
     };
     let mut acc = [F32x8::splat(0.0); 4];

@@ -159,28 +159,91 @@ pub fn splat(
         return;
     }
     let blocks = ((x1 - x0) as usize) / SPLAT_LANES + 1;
-    let dx0 = x0 as f32 - cx;
     let mut off = [0.0f32; 8];
     for (k, o) in off.iter_mut().enumerate() {
         *o = k as f32;
     }
-    let off = Lanes(off);
-    let (tx_l, nx_l) = (Lanes::splat(tx), Lanes::splat(nx));
-    let (ih2, is2) = (Lanes::splat(inv_h2), Lanes::splat(inv_s2));
-    let w = Lanes::splat(weight);
-    for y in y0..=y1 {
-        let dy = y as f32 - cy;
+    let lanes = SplatLanes {
+        dx0: x0 as f32 - cx,
+        // Opaque to the optimiser: with the lane offsets known, it builds
+        // each block's x offsets lane by lane (a dozen shuffles a block)
+        // instead of one broadcast and one vector add.
+        off: std::hint::black_box(Lanes(off)),
+        tx: Lanes::splat(tx),
+        nx: Lanes::splat(nx),
+        ih2: Lanes::splat(inv_h2),
+        is2: Lanes::splat(inv_s2),
+        weight: Lanes::splat(weight),
+    };
+    // The box's rows, cut from the buffer once: indexing each row on its
+    // own cost as much as evaluating its one or two blocks.
+    let span = SPLAT_LANES * blocks;
+    let first = (y0 - acc.y0) as usize * acc.stride + x0 as usize;
+    let last = first + (y1 - y0) as usize * acc.stride;
+    let rows = &mut acc.values[first..last + span];
+    let (stride, y_range) = (acc.stride, (y0 as f32, cy, ty, ny));
+    // The box in strips of at most two blocks (a box of the default kernels
+    // is never wider), each pixel still getting its one addition.
+    let mut block = 0;
+    while block < blocks {
+        let strip = &mut rows[SPLAT_LANES * block..];
+        if blocks - block >= 2 {
+            splat_strip::<2>(strip, stride, block, y_range, &lanes);
+            block += 2;
+        } else {
+            splat_strip::<1>(strip, stride, block, y_range, &lanes);
+            block += 1;
+        }
+    }
+}
+
+/// What every block of one splat reads, as lanes.
+struct SplatLanes {
+    /// The box's left column less the centre's x.
+    dx0: f32,
+    /// 0, 1, … 7: the lanes' columns within a block.
+    off: Lanes<8>,
+    /// The tangent's x and the normal's x.
+    tx: Lanes<8>,
+    nx: Lanes<8>,
+    /// 1/h² and 1/s².
+    ih2: Lanes<8>,
+    is2: Lanes<8>,
+    weight: Lanes<8>,
+}
+
+/// Adds one splat to `B` blocks of every row of `rows` (rows `stride`
+/// apart, the first at the box's top), the blocks numbered from `block`
+/// in the box. The fourth argument holds the top row (as a float), the
+/// centre's y, and the tangent's and the normal's y. The x offsets of a block and their products
+/// with the tangent and the normal are the same in every row, so they are
+/// made once.
+#[inline(always)]
+fn splat_strip<const B: usize>(
+    rows: &mut [f32],
+    stride: usize,
+    block: usize,
+    (top, cy, ty, ny): (f32, f32, f32, f32),
+    l: &SplatLanes,
+) {
+    let dx: [Lanes<8>; B] =
+        std::array::from_fn(|k| Lanes::splat(l.dx0 + (SPLAT_LANES * (block + k)) as f32) + l.off);
+    let along: [Lanes<8>; B] = std::array::from_fn(|k| dx[k] * l.tx);
+    let across: [Lanes<8>; B] = std::array::from_fn(|k| dx[k] * l.nx);
+    let mut row_y = top; // exact: whole numbers
+    for row in rows.chunks_mut(stride) {
+        let dy = row_y - cy;
+        row_y += 1.0;
         let (uy, vy) = (Lanes::splat(dy * ty), Lanes::splat(dy * ny));
-        let start = (y - acc.y0) as usize * acc.stride + x0 as usize;
-        let out = &mut acc.values[start..start + 8 * blocks];
-        for (block, values) in out.chunks_exact_mut(8).enumerate() {
-            let dx = Lanes::splat(dx0 + (8 * block) as f32) + off;
-            let u = dx * tx_l + uy;
-            let v = dx * nx_l + vy;
+        let row = &mut row[..SPLAT_LANES * B];
+        for k in 0..B {
+            let values = &mut row[SPLAT_LANES * k..SPLAT_LANES * (k + 1)];
+            let u = along[k] + uy;
+            let v = across[k] + vy;
             let vv = v * v;
-            let r2 = u * u * ih2 + vv * is2;
+            let r2 = u * u * l.ih2 + vv * l.is2;
             let phi = r2.sqrt().map(phi);
-            let add = w * phi * (Lanes::splat(1.0) - vv * ih2); // eq. (3)
+            let add = l.weight * phi * (Lanes::splat(1.0) - vv * l.ih2); // eq. (3)
             (Lanes::<8>::load(values) + add).store(values);
         }
     }
@@ -291,33 +354,44 @@ mod tests {
 
     #[test]
     fn splats_over_their_bounding_box_equal_eq_3_everywhere() {
-        let (w, h) = (23usize, 23usize);
-        for (k, angle) in [0.0f32, 0.4, 1.1, 2.0, 2.9].into_iter().enumerate() {
-            let fit = LineFit {
-                error: 0.1,
-                normal: [angle.cos(), angle.sin()],
-                centre: [0.3 * k as f32 - 0.5, 0.25],
-                short_radius: 1.5 + 0.4 * k as f32,
-            };
-            // Near the right edge, so the last block runs past the last column.
-            let (px, py) = (17, 11);
-            let at = splat_alone((w, h), (px, py), &fit, 7.0, 0.5);
-            for y in 0..h {
-                for x in 0..w {
-                    let (dx, dy) = (
-                        x as f32 - px as f32 - fit.centre[0],
-                        y as f32 - py as f32 - fit.centre[1],
-                    );
-                    let v = dx * fit.normal[0] + dy * fit.normal[1];
-                    let u = -dx * fit.normal[1] + dy * fit.normal[0];
-                    let r = ((u / 7.0).powi(2) + (v / fit.short_radius).powi(2)).sqrt();
-                    let expected = 0.5 * phi(r) * (1.0 - v * v / 49.0);
-                    let got = at(x, y);
-                    assert!(
-                        (got - expected).abs() < 1e-5,
-                        "{angle} ({x},{y}): {got} vs {expected}"
-                    );
+        // h = 7 gives boxes of one or two blocks; h = 11 and 23 boxes of
+        // three to six, drawn in strips of two blocks and one.
+        for radius in [7.0f32, 11.0, 23.0] {
+            let (w, h) = (3 * radius as usize + 2, 3 * radius as usize + 2);
+            for (k, angle) in [0.0f32, 0.4, 1.1, 2.0, 2.9].into_iter().enumerate() {
+                let fit = LineFit {
+                    error: 0.1,
+                    normal: [angle.cos(), angle.sin()],
+                    centre: [0.3 * k as f32 - 0.5, 0.25],
+                    short_radius: 1.5 + 0.4 * k as f32 * radius / 7.0,
+                };
+                // Near the right edge, so the last block runs past the last
+                // column.
+                let (px, py) = (w - 6, h / 2);
+                let at = splat_alone((w, h), (px, py), &fit, radius, 0.5);
+                let mut inside = 0;
+                for y in 0..h {
+                    for x in 0..w {
+                        let (dx, dy) = (
+                            x as f32 - px as f32 - fit.centre[0],
+                            y as f32 - py as f32 - fit.centre[1],
+                        );
+                        let v = dx * fit.normal[0] + dy * fit.normal[1];
+                        let u = -dx * fit.normal[1] + dy * fit.normal[0];
+                        let r = ((u / radius).powi(2) + (v / fit.short_radius).powi(2)).sqrt();
+                        let expected = 0.5 * phi(r) * (1.0 - v * v / (radius * radius));
+                        let got = at(x, y);
+                        assert!(
+                            (got - expected).abs() < 1e-5,
+                            "h {radius}, {angle} ({x},{y}): {got} vs {expected}"
+                        );
+                        inside += usize::from(expected > 0.0);
+                    }
                 }
+                assert!(
+                    inside as f32 > radius * fit.short_radius,
+                    "h {radius}: {inside}"
+                );
             }
         }
     }
