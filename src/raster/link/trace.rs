@@ -91,6 +91,7 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
     };
     let mut chains = Vec::new();
     for seed in seeds {
+        let seed = seed_pixel(seed);
         if tracer.claimed[seed] {
             continue;
         }
@@ -100,27 +101,39 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
 }
 
 /// The usable pixels (those of `open` above −∞, which hold their L) in the
-/// order chains grow from them: by falling L, ties by index.
-fn seed_order(open: &[f32]) -> Vec<usize> {
+/// order chains grow from them: by falling L, ties by index. Each seed is
+/// its pixel's order key (high 32 bits) and index (low 32 bits): see
+/// [`seed_pixel`].
+fn seed_order(open: &[f32]) -> Vec<u64> {
     // Found in index order; a stable sort by L's order key (reversed) then
     // keeps equal keys in index order.
-    let usable: Vec<usize> = (0..open.len())
+    let usable: Vec<u64> = (0..open.len())
         .filter(|&i| open[i] > f32::NEG_INFINITY)
+        .map(|i| {
+            // An image has at most 16384² pixels (ImageLimits), fewer than 2³².
+            let index = u32::try_from(i).expect("fewer than 2³² pixels");
+            u64::from(!total_order_key(open[i])) << 32 | u64::from(index)
+        })
         .collect();
-    radix_sort_by_key(usable, |i| !total_order_key(open[i]))
+    radix_sort_by_key(usable, |seed| (seed >> 32) as u32)
+}
+
+/// The pixel index of a seed of [`seed_order`].
+fn seed_pixel(seed: u64) -> usize {
+    (seed & u64::from(u32::MAX)) as usize
 }
 
 /// `items`, stably sorted by `key`: four passes of a least-significant-
 /// digit radix sort, a byte of the key each (a pass in which every key has
 /// the same byte changes nothing and is skipped). Linear in the number of
 /// items, where a comparison sort of the seeds took a fifth of the
-/// tracing; one spare list of the same size, and the keys made again in
-/// each pass rather than kept beside the items, so that it needs no more
-/// memory than sorting (key, index) pairs in place did.
-fn radix_sort_by_key(mut items: Vec<usize>, key: impl Fn(usize) -> u32) -> Vec<usize> {
-    let mut spare = vec![0usize; items.len()];
+/// tracing; one spare list of the same size. The seeds carry their key in
+/// themselves, in the eight bytes a pixel index took: making the key again
+/// from L at each read was a cache miss a read, a third of the tracing's.
+fn radix_sort_by_key<T: Copy + Default>(mut items: Vec<T>, key: impl Fn(T) -> u32) -> Vec<T> {
+    let mut spare = vec![T::default(); items.len()];
     for shift in [0u32, 8, 16, 24] {
-        let digit = |i: usize| ((key(i) >> shift) & 0xff) as usize;
+        let digit = |i: T| ((key(i) >> shift) & 0xff) as usize;
         let mut starts = [0usize; 257];
         for &i in &items {
             starts[digit(i) + 1] += 1;
@@ -186,9 +199,14 @@ struct Gap {
 struct GapOffsets {
     /// Every offset, in scan order.
     all: Vec<Gap>,
-    /// For each of [`SECTORS`] equal sectors of the circle, the offsets
-    /// whose angle falls in it or in the [`SECTOR_SPAN`] sectors after it.
-    around: Vec<Vec<Gap>>,
+    /// 0, 1, … : every offset's index in `all`.
+    every: Vec<u16>,
+    /// For each of [`SECTORS`] equal sectors of the circle, the indices in
+    /// `all` of the offsets whose angle falls in it or in the
+    /// [`SECTOR_SPAN`] sectors after it. Indices, not copies: the copies
+    /// (115 kB at h_b = 7) did not stay in the first-level cache, the
+    /// indices and `all` (11 kB) do.
+    around: Vec<Vec<u16>>,
 }
 
 /// Sectors of the circle (5.6° each).
@@ -231,31 +249,34 @@ impl GapOffsets {
             let at = sector_position(g.dy.atan2(g.dx)).floor() as usize;
             at.min(SECTORS - 1)
         };
+        // h_b ≤ 64 (ImageOptions) keeps the offsets far below 2¹⁶.
+        let index = |g: &Gap| u16::try_from(g.k).expect("fewer than 2¹⁶ gap offsets");
         let around = (0..SECTORS)
             .map(|first| {
                 all.iter()
                     .filter(|g| (sector_of(g) + SECTORS - first) % SECTORS <= SECTOR_SPAN)
-                    .copied()
+                    .map(index)
                     .collect()
             })
             .collect();
-        GapOffsets { all, around }
+        let every = all.iter().map(index).collect();
+        GapOffsets { all, every, around }
     }
 
-    /// Offsets, in no particular order, that include every offset with
-    /// (dx, dy)·d / dist ≥ cos 30°: for a direction of length 1 (to within
-    /// 0.1 %) those of the sectors within [`SECTOR_REACH`] of it (the cone
-    /// is at most 30.1° wide then), for any other all of them.
-    fn near(&self, d: [f32; 2]) -> &[Gap] {
+    /// Indices in `all` of offsets, in scan order, that include every
+    /// offset with (dx, dy)·d / dist ≥ cos 30°: for a direction of length 1
+    /// (to within 0.1 %) those of the sectors within [`SECTOR_REACH`] of it
+    /// (the cone is at most 30.1° wide then), for any other all of them.
+    fn near(&self, d: [f32; 2]) -> &[u16] {
         let len2 = d[0] * d[0] + d[1] * d[1];
         if !(0.998..=1.002).contains(&len2) {
-            return &self.all;
+            return &self.every;
         }
         let phi = d[1].atan2(d[0]);
         let from = sector_position(phi - SECTOR_REACH).floor() as isize;
         let to = sector_position(phi + SECTOR_REACH).floor() as isize;
         if to - from > SECTOR_SPAN as isize {
-            return &self.all;
+            return &self.every;
         }
         &self.around[from.rem_euclid(SECTORS as isize) as usize]
     }
@@ -457,7 +478,8 @@ impl Tracer<'_> {
         // Of two equally cheap pixels the one first in scan order (the
         // lower offset index k) wins, as in a plain scan of the offsets.
         let mut best: Option<(f32, usize, usize)> = None;
-        for gap in self.gap_offsets.near(d) {
+        for &g in self.gap_offsets.near(d) {
+            let gap = &self.gap_offsets.all[usize::from(g)];
             // The cone (d and the offsets are finite, so `<` is the
             // negation of `>=`).
             if (gap.dx * d[0] + gap.dy * d[1]) / gap.dist < BRIDGE_CONE_COS {
@@ -519,7 +541,8 @@ mod tests {
     #[test]
     fn seeds_go_by_falling_likelihood_then_by_index() {
         let open = [0.5, 0.9, 0.5, f32::NEG_INFINITY, 0.9, 0.7];
-        assert_eq!(seed_order(&open), vec![1, 4, 5, 0, 2]);
+        let seeds: Vec<usize> = seed_order(&open).into_iter().map(seed_pixel).collect();
+        assert_eq!(seeds, vec![1, 4, 5, 0, 2]);
     }
 
     #[test]
@@ -536,10 +559,10 @@ mod tests {
             let mut expected: Vec<(u32, usize)> = keys.iter().copied().zip(0..).collect();
             expected.sort_unstable();
             let expected: Vec<usize> = expected.into_iter().map(|(_, i)| i).collect();
-            let sorted = radix_sort_by_key((0..keys.len()).collect(), |i| keys[i]);
+            let sorted = radix_sort_by_key((0..keys.len()).collect(), |i: usize| keys[i]);
             assert_eq!(sorted, expected, "spread {spread}");
         }
-        assert!(radix_sort_by_key(Vec::new(), |_| 0).is_empty());
+        assert!(radix_sort_by_key(Vec::<u64>::new(), |_| 0).is_empty());
     }
 
     #[test]
@@ -566,7 +589,11 @@ mod tests {
             let a = i as f32 * std::f32::consts::TAU / 720.0;
             for len in [1.0f32, 1.0005, 0.9995, 1.5, 0.5] {
                 let d = [len * a.cos(), len * a.sin()];
-                let near: Vec<usize> = offsets.near(d).iter().map(|g| g.k).collect();
+                let near: Vec<usize> = offsets
+                    .near(d)
+                    .iter()
+                    .map(|&g| offsets.all[usize::from(g)].k)
+                    .collect();
                 let mut unique = near.clone();
                 unique.sort_unstable();
                 unique.dedup();
