@@ -8,7 +8,19 @@ use rayon::prelude::*;
 pub struct BoxMeans {
     width: usize,
     height: usize,
+    /// Entries per row of each table: [`table_stride`] of the width.
+    stride: usize,
     tables: Vec<Vec<f64>>,
+}
+
+/// Entries per row of the table of a `width`-pixel-wide plane: width + 1,
+/// rounded up to whole 64-byte cache lines and then to an odd number of
+/// them. With an even number (any power-of-two width) the rows fell on few
+/// cache sets, and the rows of one square's corners evicted one another.
+fn table_stride(width: usize) -> usize {
+    const PER_LINE: usize = 64 / std::mem::size_of::<f64>();
+    let lines = (width + 1).div_ceil(PER_LINE);
+    (lines | 1) * PER_LINE
 }
 
 impl BoxMeans {
@@ -21,6 +33,7 @@ impl BoxMeans {
         BoxMeans {
             width,
             height,
+            stride: table_stride(width),
             tables,
         }
     }
@@ -32,6 +45,7 @@ impl BoxMeans {
         BoxMeans {
             width,
             height,
+            stride: table_stride(width),
             tables: vec![table(width, height, value)],
         }
     }
@@ -47,7 +61,7 @@ impl BoxMeans {
         if x1 <= x0 || y1 <= y0 {
             return false;
         }
-        let stride = self.width + 1;
+        let stride = self.stride;
         let area = ((x1 - x0) * (y1 - y0)) as f64;
         for (o, t) in out.iter_mut().zip(&self.tables) {
             *o = (t[y1 * stride + x1] - t[y0 * stride + x1] - t[y1 * stride + x0]
@@ -59,10 +73,11 @@ impl BoxMeans {
 }
 
 /// The summed-area table of the plane `value` (row-major, `width` ×
-/// `height`): entry (x, y) of the (width + 1) × (height + 1) table is the
-/// sum over the pixels left of x and above y, in f64.
+/// `height`): entry (x, y) of the (width + 1) × (height + 1) table, rows
+/// [`table_stride`] apart, is the sum over the pixels left of x and above
+/// y, in f64.
 fn table(width: usize, height: usize, value: impl Fn(usize) -> f32) -> Vec<f64> {
-    let stride = width + 1;
+    let stride = table_stride(width);
     let mut table = vec![0.0f64; stride * (height + 1)];
     for y in 0..height {
         let mut row = 0.0f64;
@@ -93,6 +108,17 @@ mod tests {
         // Wholly outside: no mean, `out` untouched.
         assert!(!means.mean_at(-5, -5, 1, &mut out));
         assert_eq!(out[0], 5.5);
+    }
+
+    #[test]
+    fn table_rows_are_an_odd_number_of_cache_lines_and_hold_a_row() {
+        for width in [1, 5, 7, 8, 481, 511, 512, 1024, 4000] {
+            let stride = table_stride(width);
+            assert!(stride > width, "{width}");
+            assert_eq!(stride * 8 % 64, 0, "{width}");
+            assert_eq!(stride * 8 / 64 % 2, 1, "{width}");
+            assert!(stride <= width + 1 + 15, "{width}");
+        }
     }
 
     #[test]

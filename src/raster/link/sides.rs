@@ -34,6 +34,11 @@ pub const SIDE_CONTRAST_SCALE: f32 = 0.15;
 /// twice its likelihood-based salience.
 pub const SIDE_FACTOR_CAP: f32 = 2.0;
 
+/// Side of the square tiles in which ridge pixels are measured: a tile and
+/// the reach of its squares (d + r ≈ 20 px at h_d = 3) span 56 × 56 table
+/// entries, 25 kB.
+const TILE: usize = 16;
+
 /// The three squared distances a ridge pixel's contrast is made of, summed
 /// over the planes one plane at a time: |A − B|², |C − A|², |C − B|².
 #[derive(Clone, Copy, Default)]
@@ -61,13 +66,26 @@ pub fn side_factors(
     let d = SIDE_GAP * small_kernel + r;
     // The ridge pixels whose contrast is measured, with the centres of
     // their two side squares (whole-pixel offsets, so that the squares are
-    // symmetric).
-    let measured: Vec<(usize, [i32; 2])> = (0..w * h)
+    // symmetric). Taken in tiles of TILE × TILE pixels (rows of tiles in
+    // parallel): the squares of one tile's pixels read a patch of a
+    // summed-area table that stays in the first-level cache, where those
+    // of a row of the image read a band of it forty rows high.
+    let measured: Vec<(usize, [i32; 2])> = (0..h.div_ceil(TILE))
         .into_par_iter()
-        .filter(|&i| ridges.is_ridge[i] && !guided.is_some_and(|g| g[i] > 0.0))
-        .map(|i| {
-            let [nx, ny] = ridges.normal[i];
-            (i, [(d * nx).round() as i32, (d * ny).round() as i32])
+        .flat_map_iter(|band| {
+            let rows = band * TILE..h.min((band + 1) * TILE);
+            let mut found = Vec::new();
+            for x0 in (0..w).step_by(TILE) {
+                for y in rows.clone() {
+                    for i in y * w + x0..y * w + w.min(x0 + TILE) {
+                        if ridges.is_ridge[i] && !guided.is_some_and(|g| g[i] > 0.0) {
+                            let [nx, ny] = ridges.normal[i];
+                            found.push((i, [(d * nx).round() as i32, (d * ny).round() as i32]));
+                        }
+                    }
+                }
+            }
+            found
         })
         .collect();
     // The squares' half-size in whole pixels (the nearest to r).
