@@ -189,6 +189,8 @@ fn accumulate(
             *mq = *mq + w * F32x8::splat(tq);
         }
     }
+    // Handed back opaquely: when the optimiser followed the sums into the
+    // lane-by-lane reads of `lines`, it split this loop into 128-bit halves.
     *m = std::hint::black_box(sums);
 }
 
