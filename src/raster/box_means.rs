@@ -14,9 +14,10 @@ pub struct BoxMeans {
 }
 
 /// Entries per row of the table of a `width`-pixel-wide plane: width + 1,
-/// rounded up to whole 64-byte cache lines and then to an odd number of
-/// them. With an even number (any power-of-two width) the rows fell on few
-/// cache sets, and the rows of one square's corners evicted one another.
+/// rounded up to the length of an odd number of 64-byte cache lines. Rows
+/// that far apart fall on every cache set in turn; at the length of an
+/// even number (a width of 512: 4,104 bytes) they fell on a few sets, and
+/// the rows of one square's corners evicted one another.
 fn table_stride(width: usize) -> usize {
     const PER_LINE: usize = 64 / std::mem::size_of::<f64>();
     let lines = (width + 1).div_ceil(PER_LINE);
@@ -108,6 +109,27 @@ mod tests {
         // Wholly outside: no mean, `out` untouched.
         assert!(!means.mean_at(-5, -5, 1, &mut out));
         assert_eq!(out[0], 5.5);
+    }
+
+    #[test]
+    fn box_means_equal_brute_force_means_at_padded_widths() {
+        // Widths whose rows are padded by one entry, by seven and by nine.
+        for (w, h) in [(7usize, 4usize), (8, 5), (16, 3), (63, 4)] {
+            let plane: Vec<f32> = (0..w * h).map(|i| ((i * 37) % 101) as f32 * 0.01).collect();
+            let means = BoxMeans::new(&[&plane], w, h);
+            for (x, y, half) in [(0isize, 0isize, 1isize), (3, 2, 2), (w as isize - 1, 1, 3)] {
+                let mut got = [0.0f64];
+                assert!(means.mean_at(x, y, half, &mut got));
+                let (mut sum, mut n) = (0.0f64, 0.0f64);
+                for yy in (y - half).max(0)..=(y + half).min(h as isize - 1) {
+                    for xx in (x - half).max(0)..=(x + half).min(w as isize - 1) {
+                        sum += f64::from(plane[yy as usize * w + xx as usize]);
+                        n += 1.0;
+                    }
+                }
+                assert!((got[0] - sum / n).abs() < 1e-12, "{w}×{h} at {x},{y}");
+            }
+        }
     }
 
     #[test]

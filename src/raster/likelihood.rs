@@ -141,34 +141,22 @@ pub fn splat(
 ) {
     let [nx, ny] = fit.normal;
     let (tx, ty) = (-ny, nx);
-    let cx = px as f32 + fit.centre[0];
-    let cy = py as f32 + fit.centre[1];
-    let Reach { ey, ex, inv_s2 } = *reach;
-    let y0 = ceil_i32(cy - ey).max(acc.y0).max(0);
-    let y1 = floor_i32(cy + ey)
-        .min(acc.y0 + acc.rows - 1)
-        .min(acc.image_height - 1);
-    let inv_h2 = 1.0 / (h * h);
-    // The ellipse's bounding box in x; every row is evaluated over the same
-    // whole number of eight-pixel blocks from its left edge, which keeps
-    // the loop free of branches that depend on the row. Pixels of the box
-    // outside the ellipse have r ≥ 1, where φ = 0: they add exactly 0.
-    let x0 = ceil_i32(cx - ex).max(0);
-    let x1 = floor_i32(cx + ex).min(acc.width as i32 - 1);
-    if x0 > x1 || y0 > y1 {
+    let (cx, cy) = (px as f32 + fit.centre[0], py as f32 + fit.centre[1]);
+    let Some(SplatBox { x0, y0, y1, blocks }) = SplatBox::of(acc, (cx, cy), reach) else {
         return;
-    }
-    let blocks = ((x1 - x0) as usize) / SPLAT_LANES + 1;
-    let mut off = [0.0f32; 8];
-    for (k, o) in off.iter_mut().enumerate() {
-        *o = k as f32;
-    }
-    let lanes = SplatLanes {
+    };
+    let inv_h2 = 1.0 / (h * h);
+    let inv_s2 = reach.inv_s2;
+    let box_lanes = SplatLanes {
+        top: y0,
+        cy,
+        ty,
+        ny,
         dx0: x0 as f32 - cx,
         // Opaque to the optimiser: with the lane offsets known, it builds
         // each block's x offsets lane by lane (a dozen shuffles a block)
         // instead of one broadcast and one vector add.
-        off: std::hint::black_box(Lanes(off)),
+        off: std::hint::black_box(Lanes(std::array::from_fn(|k| k as f32))),
         tx: Lanes::splat(tx),
         nx: Lanes::splat(nx),
         ih2: Lanes::splat(inv_h2),
@@ -181,60 +169,86 @@ pub fn splat(
     let first = (y0 - acc.y0) as usize * acc.stride + x0 as usize;
     let last = first + (y1 - y0) as usize * acc.stride;
     let rows = &mut acc.values[first..last + span];
-    let (stride, y_range) = (acc.stride, (y0 as f32, cy, ty, ny));
     // The box in strips of at most two blocks (a box of the default kernels
     // is never wider), each pixel still getting its one addition.
     let mut block = 0;
     while block < blocks {
         let strip = &mut rows[SPLAT_LANES * block..];
         if blocks - block >= 2 {
-            splat_strip::<2>(strip, stride, block, y_range, &lanes);
+            splat_strip::<2>(strip, acc.stride, block, &box_lanes);
             block += 2;
         } else {
-            splat_strip::<1>(strip, stride, block, y_range, &lanes);
+            splat_strip::<1>(strip, acc.stride, block, &box_lanes);
             block += 1;
         }
     }
 }
 
-/// What every block of one splat reads, as lanes.
+/// The pixels a splat evaluates: its ellipse's bounding box, clipped to
+/// the accumulator's rows and the image. Every row is evaluated over the
+/// same whole number of eight-pixel blocks from its left edge, which keeps
+/// the loop free of branches that depend on the row. Pixels of the box
+/// outside the ellipse have r ≥ 1, where φ = 0: they add exactly 0.
+struct SplatBox {
+    /// Left column, top and bottom rows.
+    x0: i32,
+    y0: i32,
+    y1: i32,
+    /// Blocks of [`SPLAT_LANES`] pixels across.
+    blocks: usize,
+}
+
+impl SplatBox {
+    /// The box of the ellipse centred at (cx, cy) with half-extents
+    /// `reach`; none when nothing of it is inside.
+    #[inline(always)]
+    fn of(acc: &Accumulator, (cx, cy): (f32, f32), reach: &Reach) -> Option<SplatBox> {
+        let y0 = ceil_i32(cy - reach.ey).max(acc.y0).max(0);
+        let y1 = floor_i32(cy + reach.ey)
+            .min(acc.y0 + acc.rows - 1)
+            .min(acc.image_height - 1);
+        let x0 = ceil_i32(cx - reach.ex).max(0);
+        let x1 = floor_i32(cx + reach.ex).min(acc.width as i32 - 1);
+        let blocks = ((x1 - x0) as usize) / SPLAT_LANES + 1;
+        (x0 <= x1 && y0 <= y1).then_some(SplatBox { x0, y0, y1, blocks })
+    }
+}
+
+/// What every block of one splat's box reads.
 struct SplatLanes {
+    /// The box's top row.
+    top: i32,
+    /// The ellipse's centre's y, and the y of its tangent and its normal.
+    cy: f32,
+    ty: f32,
+    ny: f32,
     /// The box's left column less the centre's x.
     dx0: f32,
-    /// 0, 1, … 7: the lanes' columns within a block.
-    off: Lanes<8>,
-    /// The tangent's x and the normal's x.
-    tx: Lanes<8>,
-    nx: Lanes<8>,
+    /// 0, 1, … : the lanes' columns within a block.
+    off: Lanes<SPLAT_LANES>,
+    /// The x of the tangent and of the normal.
+    tx: Lanes<SPLAT_LANES>,
+    nx: Lanes<SPLAT_LANES>,
     /// 1/h² and 1/s².
-    ih2: Lanes<8>,
-    is2: Lanes<8>,
-    weight: Lanes<8>,
+    ih2: Lanes<SPLAT_LANES>,
+    is2: Lanes<SPLAT_LANES>,
+    weight: Lanes<SPLAT_LANES>,
 }
 
 /// Adds one splat to `B` blocks of every row of `rows` (rows `stride`
-/// apart, the first at the box's top), the blocks numbered from `block`
-/// in the box. The fourth argument holds the top row (as a float), the
-/// centre's y, and the tangent's and the normal's y. The x offsets of a block and their products
-/// with the tangent and the normal are the same in every row, so they are
-/// made once.
+/// apart, the first the box's top row), the blocks numbered from `block`
+/// in the box. The x offsets of a block, and their products with the
+/// tangent and the normal, are the same in every row, so they are made
+/// once.
 #[inline(always)]
-fn splat_strip<const B: usize>(
-    rows: &mut [f32],
-    stride: usize,
-    block: usize,
-    (top, cy, ty, ny): (f32, f32, f32, f32),
-    l: &SplatLanes,
-) {
-    let dx: [Lanes<8>; B] =
+fn splat_strip<const B: usize>(rows: &mut [f32], stride: usize, block: usize, l: &SplatLanes) {
+    let dx: [Lanes<SPLAT_LANES>; B] =
         std::array::from_fn(|k| Lanes::splat(l.dx0 + (SPLAT_LANES * (block + k)) as f32) + l.off);
-    let along: [Lanes<8>; B] = std::array::from_fn(|k| dx[k] * l.tx);
-    let across: [Lanes<8>; B] = std::array::from_fn(|k| dx[k] * l.nx);
-    let mut row_y = top; // exact: whole numbers
-    for row in rows.chunks_mut(stride) {
-        let dy = row_y - cy;
-        row_y += 1.0;
-        let (uy, vy) = (Lanes::splat(dy * ty), Lanes::splat(dy * ny));
+    let along: [Lanes<SPLAT_LANES>; B] = std::array::from_fn(|k| dx[k] * l.tx);
+    let across: [Lanes<SPLAT_LANES>; B] = std::array::from_fn(|k| dx[k] * l.nx);
+    for (y, row) in (l.top..).zip(rows.chunks_mut(stride)) {
+        let dy = y as f32 - l.cy;
+        let (uy, vy) = (Lanes::splat(dy * l.ty), Lanes::splat(dy * l.ny));
         let row = &mut row[..SPLAT_LANES * B];
         for k in 0..B {
             let values = &mut row[SPLAT_LANES * k..SPLAT_LANES * (k + 1)];
@@ -244,7 +258,7 @@ fn splat_strip<const B: usize>(
             let r2 = u * u * l.ih2 + vv * l.is2;
             let phi = r2.sqrt().map(phi);
             let add = l.weight * phi * (Lanes::splat(1.0) - vv * l.ih2); // eq. (3)
-            (Lanes::<8>::load(values) + add).store(values);
+            (Lanes::<SPLAT_LANES>::load(values) + add).store(values);
         }
     }
 }
@@ -354,8 +368,11 @@ mod tests {
 
     #[test]
     fn splats_over_their_bounding_box_equal_eq_3_everywhere() {
-        // h = 7 gives boxes of one or two blocks; h = 11 and 23 boxes of
-        // three to six, drawn in strips of two blocks and one.
+        // h = 7 gives boxes of one or two blocks; h = 11 and 23, boxes of
+        // up to six, drawn in strips of two blocks and of one. Each box is
+        // drawn in the middle of the image and near its right edge, where
+        // the last block runs past the last column.
+        let mut widths = std::collections::BTreeSet::new();
         for radius in [7.0f32, 11.0, 23.0] {
             let (w, h) = (3 * radius as usize + 2, 3 * radius as usize + 2);
             for (k, angle) in [0.0f32, 0.4, 1.1, 2.0, 2.9].into_iter().enumerate() {
@@ -365,33 +382,128 @@ mod tests {
                     centre: [0.3 * k as f32 - 0.5, 0.25],
                     short_radius: 1.5 + 0.4 * k as f32 * radius / 7.0,
                 };
-                // Near the right edge, so the last block runs past the last
-                // column.
-                let (px, py) = (w - 6, h / 2);
-                let at = splat_alone((w, h), (px, py), &fit, radius, 0.5);
-                let mut inside = 0;
-                for y in 0..h {
-                    for x in 0..w {
-                        let (dx, dy) = (
-                            x as f32 - px as f32 - fit.centre[0],
-                            y as f32 - py as f32 - fit.centre[1],
-                        );
-                        let v = dx * fit.normal[0] + dy * fit.normal[1];
-                        let u = -dx * fit.normal[1] + dy * fit.normal[0];
-                        let r = ((u / radius).powi(2) + (v / fit.short_radius).powi(2)).sqrt();
-                        let expected = 0.5 * phi(r) * (1.0 - v * v / (radius * radius));
-                        let got = at(x, y);
-                        assert!(
-                            (got - expected).abs() < 1e-5,
-                            "h {radius}, {angle} ({x},{y}): {got} vs {expected}"
-                        );
-                        inside += usize::from(expected > 0.0);
+                for (px, py) in [(w / 2, h / 2), (w - 6, h / 2)] {
+                    widths.insert(box_blocks(w, px, &fit, radius));
+                    let at = splat_alone((w, h), (px, py), &fit, radius, 0.5);
+                    let mut inside = 0;
+                    for y in 0..h {
+                        for x in 0..w {
+                            let (dx, dy) = (
+                                x as f32 - px as f32 - fit.centre[0],
+                                y as f32 - py as f32 - fit.centre[1],
+                            );
+                            let v = dx * fit.normal[0] + dy * fit.normal[1];
+                            let u = -dx * fit.normal[1] + dy * fit.normal[0];
+                            let r = ((u / radius).powi(2) + (v / fit.short_radius).powi(2)).sqrt();
+                            let expected = 0.5 * phi(r) * (1.0 - v * v / (radius * radius));
+                            let got = at(x, y);
+                            assert!(
+                                (got - expected).abs() < 1e-5,
+                                "h {radius}, {angle} ({x},{y}): {got} vs {expected}"
+                            );
+                            inside += usize::from(expected > 0.0);
+                        }
                     }
+                    assert!(
+                        inside as f32 > radius * fit.short_radius,
+                        "h {radius}: {inside}"
+                    );
                 }
-                assert!(
-                    inside as f32 > radius * fit.short_radius,
-                    "h {radius}: {inside}"
-                );
+            }
+        }
+        // One strip, one of two, two and one, two and two, three of two.
+        for blocks in [1, 2, 3, 4, 6] {
+            assert!(
+                widths.contains(&blocks),
+                "no box of {blocks} blocks: {widths:?}"
+            );
+        }
+    }
+
+    /// Blocks of eight pixels across the box of a splat of pixel column
+    /// `px` in a `w`-wide image, as [`splat`] counts them.
+    fn box_blocks(w: usize, px: usize, fit: &LineFit, h: f32) -> usize {
+        let mut values = vec![0.0; 3 * (w + SPLAT_LANES)];
+        let acc = Accumulator {
+            values: &mut values,
+            width: w,
+            stride: w + SPLAT_LANES,
+            y0: 0,
+            rows: 3,
+            image_height: 3,
+        };
+        let centre = (px as f32 + fit.centre[0], 1.0);
+        SplatBox::of(&acc, centre, &Reach::of(fit, h)).map_or(0, |b| b.blocks)
+    }
+
+    /// eq. (3) over the box as the splat first computed it: every row
+    /// indexed on its own, every block's offsets made in the row, one pixel
+    /// at a time. The splat must keep its bits.
+    fn splat_row_by_row(acc: &mut Accumulator, (px, py): (usize, usize), fit: &LineFit, h: f32) {
+        let [nx, ny] = fit.normal;
+        let (tx, ty) = (-ny, nx);
+        let (cx, cy) = (px as f32 + fit.centre[0], py as f32 + fit.centre[1]);
+        let reach = Reach::of(fit, h);
+        let Some(SplatBox { x0, y0, y1, blocks }) = SplatBox::of(acc, (cx, cy), &reach) else {
+            return;
+        };
+        let (inv_h2, dx0) = (1.0 / (h * h), x0 as f32 - cx);
+        for y in y0..=y1 {
+            let dy = y as f32 - cy;
+            let start = (y - acc.y0) as usize * acc.stride + x0 as usize;
+            for block in 0..blocks {
+                for k in 0..SPLAT_LANES {
+                    let dx = (dx0 + (SPLAT_LANES * block) as f32) + k as f32;
+                    let u = dx * tx + dy * ty;
+                    let v = dx * nx + dy * ny;
+                    let vv = v * v;
+                    let r2 = u * u * inv_h2 + vv * reach.inv_s2;
+                    let add = 0.5 * phi(r2.sqrt()) * (1.0 - vv * inv_h2);
+                    acc.values[start + SPLAT_LANES * block + k] += add;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn splats_keep_the_bits_of_the_row_by_row_loop() {
+        // Windows of a 61-row image whose splats run off the top and the
+        // bottom of the window and of the image; boxes of one to six blocks.
+        let (w, image_h) = (70usize, 61i32);
+        for (y0, rows) in [(0, 61), (-20, 40), (25, 36)] {
+            let stride = w + SPLAT_LANES;
+            let (mut a, mut b) = (
+                vec![0.0f32; rows as usize * stride],
+                vec![0.0f32; rows as usize * stride],
+            );
+            let mut count = 0;
+            for (k, angle) in (0..23).map(|k| (k, k as f32 * 0.29)) {
+                for radius in [3.0f32, 7.0, 11.0, 23.0] {
+                    let fit = LineFit {
+                        error: 0.2,
+                        normal: [angle.cos(), angle.sin()],
+                        centre: [0.37 * (k % 5) as f32 - 0.8, 0.21 * (k % 7) as f32 - 0.6],
+                        short_radius: 1.0 + (k % 4) as f32 * radius / 4.0,
+                    };
+                    let at = ((k * 13) % w, (k * 7) % image_h as usize);
+                    let window = |values| Accumulator {
+                        values,
+                        width: w,
+                        stride,
+                        y0,
+                        rows,
+                        image_height: image_h,
+                    };
+                    let reach = Reach::of(&fit, radius);
+                    splat(&mut window(&mut a), at.0, at.1, &fit, radius, &reach, 0.5);
+                    splat_row_by_row(&mut window(&mut b), at, &fit, radius);
+                    count += 1;
+                }
+            }
+            assert_eq!(count, 92);
+            assert!(a.iter().any(|&v| v > 0.0), "window {y0}");
+            for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+                assert_eq!(x.to_bits(), y.to_bits(), "window {y0}, value {i}");
             }
         }
     }

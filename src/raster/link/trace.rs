@@ -102,15 +102,18 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
 
 /// The usable pixels (those of `open` above −∞, which hold their L) in the
 /// order chains grow from them: by falling L, ties by index. Each seed is
-/// its pixel's order key (high 32 bits) and index (low 32 bits): see
-/// [`seed_pixel`].
+/// its pixel's order key (high 32 bits) and index (low 32 bits; see
+/// [`seed_pixel`]), in the eight bytes a pixel index took alone, so that
+/// the sort reads nothing else: a key made again from L at each read was a
+/// cache miss a read, a third of the tracing's misses.
 fn seed_order(open: &[f32]) -> Vec<u64> {
     // Found in index order; a stable sort by L's order key (reversed) then
     // keeps equal keys in index order.
     let usable: Vec<u64> = (0..open.len())
         .filter(|&i| open[i] > f32::NEG_INFINITY)
         .map(|i| {
-            // An image has at most 16384² pixels (ImageLimits), fewer than 2³².
+            // Assumed: fewer than 2³² pixels (a loaded image has at most
+            // 16384², ImageLimits).
             let index = u32::try_from(i).expect("fewer than 2³² pixels");
             u64::from(!total_order_key(open[i])) << 32 | u64::from(index)
         })
@@ -127,9 +130,7 @@ fn seed_pixel(seed: u64) -> usize {
 /// digit radix sort, a byte of the key each (a pass in which every key has
 /// the same byte changes nothing and is skipped). Linear in the number of
 /// items, where a comparison sort of the seeds took a fifth of the
-/// tracing; one spare list of the same size. The seeds carry their key in
-/// themselves, in the eight bytes a pixel index took: making the key again
-/// from L at each read was a cache miss a read, a third of the tracing's.
+/// tracing; one spare list of the same size.
 fn radix_sort_by_key<T: Copy + Default>(mut items: Vec<T>, key: impl Fn(T) -> u32) -> Vec<T> {
     let mut spare = vec![T::default(); items.len()];
     for shift in [0u32, 8, 16, 24] {
@@ -200,13 +201,13 @@ struct GapOffsets {
     /// Every offset, in scan order.
     all: Vec<Gap>,
     /// 0, 1, … : every offset's index in `all`.
-    every: Vec<u16>,
+    every: Vec<u32>,
     /// For each of [`SECTORS`] equal sectors of the circle, the indices in
     /// `all` of the offsets whose angle falls in it or in the
     /// [`SECTOR_SPAN`] sectors after it. Indices, not copies: the copies
-    /// (115 kB at h_b = 7) did not stay in the first-level cache, the
-    /// indices and `all` (11 kB) do.
-    around: Vec<Vec<u16>>,
+    /// (73 kB at h_b = 7) did not stay in the first-level cache, the
+    /// indices and `all` (13 kB) do.
+    around: Vec<Vec<u32>>,
 }
 
 /// Sectors of the circle (5.6° each).
@@ -249,8 +250,8 @@ impl GapOffsets {
             let at = sector_position(g.dy.atan2(g.dx)).floor() as usize;
             at.min(SECTORS - 1)
         };
-        // h_b ≤ 64 (ImageOptions) keeps the offsets far below 2¹⁶.
-        let index = |g: &Gap| u16::try_from(g.k).expect("fewer than 2¹⁶ gap offsets");
+        // A radius of 26,000 pixels would be needed for 2³² offsets.
+        let index = |g: &Gap| u32::try_from(g.k).expect("fewer than 2³² gap offsets");
         let around = (0..SECTORS)
             .map(|first| {
                 all.iter()
@@ -267,7 +268,7 @@ impl GapOffsets {
     /// offset with (dx, dy)·d / dist ≥ cos 30°: for a direction of length 1
     /// (to within 0.1 %) those of the sectors within [`SECTOR_REACH`] of it
     /// (the cone is at most 30.1° wide then), for any other all of them.
-    fn near(&self, d: [f32; 2]) -> &[u16] {
+    fn near(&self, d: [f32; 2]) -> &[u32] {
         let len2 = d[0] * d[0] + d[1] * d[1];
         if !(0.998..=1.002).contains(&len2) {
             return &self.every;
@@ -479,7 +480,7 @@ impl Tracer<'_> {
         // lower offset index k) wins, as in a plain scan of the offsets.
         let mut best: Option<(f32, usize, usize)> = None;
         for &g in self.gap_offsets.near(d) {
-            let gap = &self.gap_offsets.all[usize::from(g)];
+            let gap = &self.gap_offsets.all[g as usize];
             // The cone (d and the offsets are finite, so `<` is the
             // negation of `>=`).
             if (gap.dx * d[0] + gap.dy * d[1]) / gap.dist < BRIDGE_CONE_COS {
@@ -546,6 +547,22 @@ mod tests {
     }
 
     #[test]
+    fn seeds_far_into_a_large_image_keep_their_index_and_order() {
+        // Indices past 2¹⁶ and 2²⁴, ties among them and with a low index.
+        let mut open = vec![f32::NEG_INFINITY; (1 << 24) + 16];
+        for (i, l) in [
+            (3usize, 0.5f32),
+            (70_000, 0.9),
+            (1 << 24, 0.5),
+            ((1 << 24) + 9, 0.9),
+        ] {
+            open[i] = l;
+        }
+        let seeds: Vec<usize> = seed_order(&open).into_iter().map(seed_pixel).collect();
+        assert_eq!(seeds, vec![70_000, (1 << 24) + 9, 3, 1 << 24]);
+    }
+
+    #[test]
     fn the_radix_sort_orders_as_a_sort_of_key_index_pairs() {
         // Keys that differ in every byte, many repeated, and one pass (the
         // top byte of the small keys) in which all would agree.
@@ -592,7 +609,7 @@ mod tests {
                 let near: Vec<usize> = offsets
                     .near(d)
                     .iter()
-                    .map(|&g| offsets.all[usize::from(g)].k)
+                    .map(|&g| offsets.all[g as usize].k)
                     .collect();
                 let mut unique = near.clone();
                 unique.sort_unstable();
@@ -622,5 +639,9 @@ mod tests {
         }));
         // 149 pixels within 7, less the centre and its eight neighbours.
         assert_eq!(offsets.all.len(), 149 - 9);
+        // The largest radius the options allow.
+        let widest = GapOffsets::new(64.0);
+        assert!(widest.all.len() > 12_000);
+        assert!(widest.around.iter().all(|s| !s.is_empty()));
     }
 }
