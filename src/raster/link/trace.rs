@@ -183,9 +183,6 @@ struct Tracer<'a> {
 /// the jump read.
 #[derive(Clone, Copy, Debug)]
 struct Gap {
-    /// Its index in scan order (rows, then columns): of two equally cheap
-    /// jumps the lower index wins.
-    k: usize,
     step: (isize, isize),
     /// The step as floats.
     dx: f32,
@@ -198,7 +195,8 @@ struct Gap {
 /// (dx² + dy² > 2) and at most the radius; and the same offsets by
 /// direction, so that a bridge looks only at those near its cone.
 struct GapOffsets {
-    /// Every offset, in scan order.
+    /// Every offset, in scan order (rows, then columns): of two equally
+    /// cheap jumps the one of lower index here wins.
     all: Vec<Gap>,
     /// 0, 1, … : every offset's index in `all`.
     every: Vec<u32>,
@@ -237,9 +235,7 @@ impl GapOffsets {
                 // Gaps of one pixel are steps, not bridges.
                 dist2 > 2.0 && dist2 <= radius * radius
             })
-            .enumerate()
-            .map(|(k, (dx, dy))| Gap {
-                k,
+            .map(|(dx, dy)| Gap {
                 step: (dx, dy),
                 dx: dx as f32,
                 dy: dy as f32,
@@ -251,16 +247,20 @@ impl GapOffsets {
             at.min(SECTORS - 1)
         };
         // A radius of 26,000 pixels would be needed for 2³² offsets.
-        let index = |g: &Gap| u32::try_from(g.k).expect("fewer than 2³² gap offsets");
+        let every: Vec<u32> = (0..all.len())
+            .map(|k| u32::try_from(k).expect("fewer than 2³² gap offsets"))
+            .collect();
         let around = (0..SECTORS)
             .map(|first| {
-                all.iter()
-                    .filter(|g| (sector_of(g) + SECTORS - first) % SECTORS <= SECTOR_SPAN)
-                    .map(index)
+                every
+                    .iter()
+                    .copied()
+                    .filter(|&k| {
+                        (sector_of(&all[k as usize]) + SECTORS - first) % SECTORS <= SECTOR_SPAN
+                    })
                     .collect()
             })
             .collect();
-        let every = all.iter().map(index).collect();
         GapOffsets { all, every, around }
     }
 
@@ -501,7 +501,7 @@ impl Tracer<'_> {
             }
             let pq = [pp[0] + gap.dx, pp[1] + gap.dy];
             let cost = link_cost(pp, np, pq, nq); // eq. (5)
-            let k = gap.k;
+            let k = g as usize;
             if cost < radius && best.is_none_or(|(c, j, _)| cost < c || (cost == c && k < j)) {
                 best = Some((cost, k, q));
             }
@@ -606,18 +606,14 @@ mod tests {
             let a = i as f32 * std::f32::consts::TAU / 720.0;
             for len in [1.0f32, 1.0005, 0.9995, 1.5, 0.5] {
                 let d = [len * a.cos(), len * a.sin()];
-                let near: Vec<usize> = offsets
-                    .near(d)
-                    .iter()
-                    .map(|&g| offsets.all[g as usize].k)
-                    .collect();
+                let near: Vec<usize> = offsets.near(d).iter().map(|&k| k as usize).collect();
                 let mut unique = near.clone();
                 unique.sort_unstable();
                 unique.dedup();
                 assert_eq!(unique.len(), near.len(), "{d:?}");
-                for g in &offsets.all {
+                for (k, g) in offsets.all.iter().enumerate() {
                     let ahead = (g.dx * d[0] + g.dy * d[1]) / g.dist >= BRIDGE_CONE_COS;
-                    assert!(!ahead || near.contains(&g.k), "{d:?} {g:?}");
+                    assert!(!ahead || near.contains(&k), "{d:?} {g:?}");
                 }
                 if len == 1.0 {
                     assert!(near.len() < offsets.all.len() / 3, "{d:?}");
@@ -635,7 +631,7 @@ mod tests {
         }));
         assert!(offsets.all.windows(2).all(|w| {
             let (a, b) = (w[0].step, w[1].step);
-            (a.1, a.0) < (b.1, b.0) && w[1].k == w[0].k + 1
+            (a.1, a.0) < (b.1, b.0)
         }));
         // 149 pixels within 7, less the centre and its eight neighbours.
         assert_eq!(offsets.all.len(), 149 - 9);
