@@ -37,6 +37,7 @@ pub mod percent;
 pub mod pipeline;
 pub mod raster;
 pub mod render;
+pub mod rounding;
 pub mod style;
 pub mod vocabulary;
 

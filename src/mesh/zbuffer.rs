@@ -19,6 +19,7 @@
 //! pixel the mean grey of its s×s samples), so no full-size triangle buffer
 //! is ever allocated.
 
+use crate::rounding::{ceil_f32, floor_f32, floor_f64};
 use rayon::prelude::*;
 
 /// Barycentric slack: triangles grow by this much so that float rounding
@@ -63,7 +64,7 @@ impl DepthBuffer {
     /// Rasterises `triangles` over `verts` onto a `width`×`height` canvas
     /// supersampled `scale`×. Returns the buffer and the grey image
     /// (`width × height`, row-major) in which each triangle t has the grey
-    /// `greys[t]` and the background is white.
+    /// `greys[t]` and the background is white. `scale` is 1 to 4.
     pub fn render(
         verts: &[ScreenVertex],
         triangles: &[[u32; 3]],
@@ -73,6 +74,7 @@ impl DepthBuffer {
         ortho: bool,
         greys: &[u8],
     ) -> (DepthBuffer, Vec<u8>) {
+        assert!((1..=4).contains(&scale), "supersampling {scale}: 1 to 4");
         let s = scale as f32;
         let (w, h) = ((width * scale) as usize, (height * scale) as usize);
         let band_h = BAND_ROWS * scale as usize;
@@ -90,8 +92,8 @@ impl DepthBuffer {
             if yhi < 0.0 || xhi < 0.0 || ylo > (h - 1) as f32 || xlo > (w - 1) as f32 {
                 return None;
             }
-            let a = ylo.ceil().max(0.0) as usize;
-            let b = (yhi.floor().min((h - 1) as f32)) as usize;
+            let a = ceil_f32(ylo).max(0.0) as usize;
+            let b = (floor_f32(yhi).min((h - 1) as f32)) as usize;
             (a <= b).then_some((a / band_h, b / band_h))
         };
         let spans: Vec<Option<(usize, usize)>> = triangles.par_iter().map(rows).collect();
@@ -117,6 +119,9 @@ impl DepthBuffer {
         let mut keys = vec![0u32; w * h];
         let mut image = vec![255u8; width as usize * height as usize];
         let sc = scale as usize;
+        // The grey of each sample's low half: white where empty (0), else
+        // the grey of triangle t at t + 1.
+        let shade: Vec<u8> = std::iter::once(255).chain(greys.iter().copied()).collect();
         keys.par_chunks_mut(band_h * w)
             .zip(image.par_chunks_mut(BAND_ROWS * width as usize))
             .enumerate()
@@ -132,21 +137,11 @@ impl DepthBuffer {
                 for (o, &k) in out.iter_mut().zip(scratch.iter()) {
                     *o = (k >> 32) as u32;
                 }
-                let n = (sc * sc) as u32;
-                for (r, row) in img.chunks_mut(width as usize).enumerate() {
-                    for (x, px) in row.iter_mut().enumerate() {
-                        let mut sum = 0u32;
-                        for dy in 0..sc {
-                            let base = (r * sc + dy) * w + x * sc;
-                            for &k in &scratch[base..base + sc] {
-                                sum += match k as u32 {
-                                    0 => 255,
-                                    f => u32::from(greys[f as usize - 1]),
-                                };
-                            }
-                        }
-                        *px = ((sum + n / 2) / n) as u8;
-                    }
+                match sc {
+                    1 => downsample::<1>(scratch, w, img, width as usize, &shade),
+                    2 => downsample::<2>(scratch, w, img, width as usize, &shade),
+                    3 => downsample::<3>(scratch, w, img, width as usize, &shade),
+                    _ => downsample::<4>(scratch, w, img, width as usize, &shade),
                 }
             });
         let zb = DepthBuffer {
@@ -191,7 +186,7 @@ impl DepthBuffer {
     /// of 10⁻⁵ (the depth test of [`super::visibility`]).
     pub fn visible(&self, x: f64, y: f64, z: f64) -> bool {
         let s = f64::from(self.scale);
-        let (i, j) = ((x * s).floor() as isize, (y * s).floor() as isize);
+        let (i, j) = (floor_f64(x * s) as isize, floor_f64(y * s) as isize);
         let mut far = u32::MAX;
         for dj in -1..=1 {
             for di in -1..=1 {
@@ -199,6 +194,24 @@ impl DepthBuffer {
             }
         }
         far == 0 || self.key_of((z * (1.0 - 1e-5)) as f32) >= far
+    }
+}
+
+/// Each pixel of `img` (rows of `width`) as the rounded mean of the
+/// `shade` of its S×S samples in `band` (rows of `w` samples). S is a
+/// constant so that the mean's division is by a constant.
+fn downsample<const S: usize>(band: &[u64], w: usize, img: &mut [u8], width: usize, shade: &[u8]) {
+    let n = (S * S) as u32;
+    for (row, rows) in img.chunks_mut(width).zip(band.chunks(S * w)) {
+        for (x, px) in row.iter_mut().enumerate() {
+            let mut sum = 0u32;
+            for dy in 0..S {
+                for &k in &rows[dy * w + x * S..][..S] {
+                    sum += u32::from(shade[k as u32 as usize]);
+                }
+            }
+            *px = ((sum + n / 2) / n) as u8;
+        }
     }
 }
 
@@ -225,10 +238,10 @@ fn raster_triangle(
     let xhi = q[0][0].max(q[1][0]).max(q[2][0]) - 0.5;
     let ylo = q[0][1].min(q[1][1]).min(q[2][1]) - 0.5;
     let yhi = q[0][1].max(q[1][1]).max(q[2][1]) - 0.5;
-    let i0 = xlo.ceil().max(0.0);
-    let i1 = xhi.floor().min((w - 1) as f32);
-    let j0 = ylo.ceil().max(y0 as f32);
-    let j1 = yhi.floor().min((y1 - 1) as f32);
+    let i0 = ceil_f32(xlo).max(0.0);
+    let i1 = floor_f32(xhi).min((w - 1) as f32);
+    let j0 = ceil_f32(ylo).max(y0 as f32);
+    let j1 = floor_f32(yhi).min((y1 - 1) as f32);
     if i1 < i0 || j1 < j0 {
         return;
     }
@@ -262,7 +275,7 @@ fn raster_triangle(
         if xr < xl {
             continue;
         }
-        let (a, b) = ((xl - 0.5).ceil() as usize, (xr - 0.5).floor() as usize);
+        let (a, b) = (ceil_f32(xl - 0.5) as usize, floor_f32(xr - 0.5) as usize);
         if b < a {
             continue;
         }
