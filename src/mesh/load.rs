@@ -1,15 +1,11 @@
 //! Reading an OBJ file into a welded, validated triangle mesh (§3: "a single
 //! 3D triangle mesh in the .obj format").
 //!
-//! tobj parses the text (`triangulate`, `single_index`; points and lines
-//! ignored). It accepts NaN and infinite coordinates, degenerate faces and
-//! files without faces silently, and its errors carry no line number, so
-//! everything is validated afterwards and, on an error, the text is scanned
-//! once more to name the offending line.
+//! The text is parsed by [`super::obj`], which names the line of any
+//! error; the welding and the rest of the validation are [`Soup::finish`]'s.
 
 use super::soup::Soup;
 use crate::{Error, Result};
-use std::collections::HashMap;
 use std::path::Path;
 
 pub use super::soup::weld;
@@ -66,66 +62,11 @@ pub(crate) fn read_obj(bytes: &[u8], path: &Path) -> Result<Soup> {
             )));
         }
     };
-    let opts = tobj::LoadOptions {
-        single_index: true,
-        triangulate: true,
-        ignore_points: true,
-        ignore_lines: true,
-    };
-    let mut reader = std::io::Cursor::new(bytes);
-    let (models, _) =
-        tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
-            .map_err(|e| bad(locate(text).unwrap_or_else(|| format!("malformed OBJ ({e})"))))?;
-
-    let soup = merge_models(&models);
-    if soup
-        .positions
-        .iter()
-        .any(|p| !p.iter().all(|c| c.is_finite()))
-    {
-        if let Some(why) = locate(text) {
-            return Err(bad(why));
-        }
-    }
+    let soup = super::obj::read(text, path)?;
     if soup.triangles.is_empty() {
         return Err(bad("no faces (an OBJ mesh needs `f` lines)".into()));
     }
     Ok(soup)
-}
-
-/// Concatenates tobj's models (one per `o`/`g`) into one soup, a part per
-/// distinct name (tobj calls a model before any `o`/`g` `unnamed_object`).
-fn merge_models(models: &[tobj::Model]) -> Soup {
-    let nv: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
-    let ni: usize = models.iter().map(|m| m.mesh.indices.len()).sum();
-    let mut soup = Soup {
-        positions: Vec::with_capacity(nv),
-        triangles: Vec::with_capacity(ni / 3),
-        triangle_parts: Vec::with_capacity(ni / 3),
-        part_names: Vec::new(),
-    };
-    let mut by_name: HashMap<&str, u32> = HashMap::new();
-    for m in models {
-        let name = match m.name.as_str() {
-            "unnamed_object" => "",
-            n => n,
-        };
-        let part = match by_name.get(name) {
-            Some(&p) => p,
-            None => {
-                let p = soup.begin_part(name);
-                by_name.insert(name, p);
-                p
-            }
-        };
-        let base = soup.positions.len() as u32;
-        soup.positions
-            .extend(m.mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
-        for t in m.mesh.indices.chunks_exact(3) {
-            soup.push([base + t[0], base + t[1], base + t[2]], part);
-        }
-    }
-    soup
 }
 
 /// The 1-based line holding the first NUL or invalid UTF-8 byte.
@@ -137,65 +78,6 @@ fn binary_line(bytes: &[u8]) -> usize {
     let nul = bytes.iter().position(|&b| b == 0).unwrap_or(bad);
     let at = bad.min(nul);
     1 + bytes[..at].iter().filter(|&&b| b == b'\n').count()
-}
-
-/// Scans the text for the first line that makes the file invalid and says
-/// why, with its 1-based line number: a `v` line without three finite
-/// numbers, or an `f` line with fewer than three corners or an index that is
-/// zero, unparsable, or out of range (negative indices count back from the
-/// vertices read so far; positive ones may not exceed the file's count).
-pub fn locate(text: &str) -> Option<String> {
-    let total = text
-        .lines()
-        .filter(|l| l.split_whitespace().next() == Some("v"))
-        .count() as i64;
-    let mut seen = 0i64;
-    for (n, line) in text.lines().enumerate() {
-        let n = n + 1;
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => {
-                seen += 1;
-                let xyz: Vec<&str> = words.take(3).collect();
-                if xyz.len() < 3 {
-                    return Some(format!("line {n}: vertex needs three coordinates"));
-                }
-                for w in xyz {
-                    match w.parse::<f32>() {
-                        Ok(x) if x.is_finite() => {}
-                        Ok(_) => return Some(format!("line {n}: coordinate `{w}` is not finite")),
-                        Err(_) => {
-                            return Some(format!("line {n}: coordinate `{w}` is not a number"))
-                        }
-                    }
-                }
-            }
-            Some("f") => {
-                let corners: Vec<&str> = words.collect();
-                if corners.len() < 3 {
-                    return Some(format!("line {n}: face needs at least three corners"));
-                }
-                for c in corners {
-                    let first = c.split('/').next().unwrap_or("");
-                    let Ok(i) = first.parse::<i64>() else {
-                        return Some(format!("line {n}: face index `{c}` is not an integer"));
-                    };
-                    let ok = if i > 0 {
-                        i <= total
-                    } else {
-                        i < 0 && -i <= seen
-                    };
-                    if !ok {
-                        return Some(format!(
-                            "line {n}: face index {i} is out of range (1..={total}, or -1..=-{seen})"
-                        ));
-                    }
-                }
-            }
-            _ => {}
-        }
-    }
-    None
 }
 
 #[cfg(test)]

@@ -31,6 +31,7 @@ pub mod fit;
 pub mod halfedge;
 pub mod input;
 pub mod load;
+pub mod obj;
 pub mod orient;
 pub mod per_kind;
 pub mod prune;

@@ -38,7 +38,7 @@ impl Soup {
     }
 
     /// Appends the polygon `corners` to `part` as a fan from its first
-    /// corner (as tobj triangulates OBJ polygons).
+    /// corner.
     pub fn push_polygon(&mut self, corners: &[u32], part: u32) {
         for k in 1..corners.len().saturating_sub(1) {
             self.push([corners[0], corners[k], corners[k + 1]], part);
