@@ -1,12 +1,11 @@
-//! `floor`, `ceil` and `round` that give exactly what the standard library
+//! `floor` and `ceil` that give exactly what the standard library
 //! gives, for every input, but compile to a few inline instructions.
 //!
 //! The build targets baseline x86-64, which has no rounding instruction
 //! (`roundss` is SSE4.1). There, `f32::floor` and its kin become a call into
 //! a software implementation of twenty-odd instructions. In the hot loops
-//! that call them once or twice a row or a coordinate (the Z-buffer's
-//! scan-conversion, the SVG and PDF writers' numbers) those calls cost
-//! more than the arithmetic around them (docs/ARCHITECTURE.md, "CPU
+//! that call them once or twice a row (the Z-buffer's scan-conversion)
+//! those calls cost more than the arithmetic around them (docs/ARCHITECTURE.md, "CPU
 //! speed"). Where the target has a rounding instruction (SSE4.1 enabled
 //! at build time, or any other architecture) the standard functions are
 //! used as they are.
@@ -70,22 +69,6 @@ mod inline {
         let t = trunc_f64(x);
         (if t > x { t - 1.0 } else { t }).copysign(x)
     }
-
-    #[inline(always)]
-    pub fn round_f64(x: f64) -> f64 {
-        if x.is_nan() || x.abs() >= WHOLE_F64 {
-            return x;
-        }
-        // x − t is exact (t is x truncated, of the same sign and below
-        // 2⁵²), so the half-way test is too. Halves go away from zero.
-        let t = trunc_f64(x);
-        (if (x - t).abs() >= 0.5 {
-            t + 1.0_f64.copysign(x)
-        } else {
-            t
-        })
-        .copysign(x)
-    }
 }
 
 #[cfg(not(all(target_arch = "x86_64", not(target_feature = "sse4.1"))))]
@@ -103,11 +86,6 @@ mod inline {
     #[inline(always)]
     pub fn floor_f64(x: f64) -> f64 {
         x.floor()
-    }
-
-    #[inline(always)]
-    pub fn round_f64(x: f64) -> f64 {
-        x.round()
     }
 }
 
@@ -127,12 +105,6 @@ pub fn ceil_f32(x: f32) -> f32 {
 #[inline(always)]
 pub fn floor_f64(x: f64) -> f64 {
     inline::floor_f64(x)
-}
-
-/// `x.round()` (halves away from zero), bit for bit.
-#[inline(always)]
-pub fn round_f64(x: f64) -> f64 {
-    inline::round_f64(x)
 }
 
 #[cfg(test)]
@@ -206,7 +178,7 @@ mod tests {
     }
 
     #[test]
-    fn f64_floor_and_round_match_the_standard_library_bit_for_bit() {
+    fn f64_floor_matches_the_standard_library_bit_for_bit() {
         let mut xs: Vec<f64> = edges_f32().into_iter().map(f64::from).collect();
         xs.extend([
             f64::NAN,
@@ -224,7 +196,6 @@ mod tests {
         xs.extend(bits(200_000).map(|b| (b as i32) as f64 / 1024.0));
         for x in xs {
             assert!(same_f64(floor_f64(x), x.floor()), "floor({x:e})");
-            assert!(same_f64(round_f64(x), x.round()), "round({x:e})");
         }
     }
 }

@@ -18,19 +18,12 @@
 //! objects given once to each (welding joins them again), unused vertices
 //! left out.
 
+use super::input::lines::chunk_ends;
 use super::soup::Soup;
 use crate::{Error, Result};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::path::Path;
-
-/// Chunks are at least this many bytes: below it a chunk's set-up costs
-/// more than reading it on another thread saves.
-const MIN_CHUNK_BYTES: usize = 1 << 16;
-
-/// Chunks per thread, so that a chunk dense in faces does not hold up the
-/// rest.
-const CHUNKS_PER_THREAD: usize = 4;
 
 /// A statement of a chunk that names the objects after it.
 struct Name {
@@ -70,7 +63,16 @@ struct Place {
 /// negative ones count back from the vertices read so far). Faces of one or
 /// two corners are points and lines, and are skipped.
 pub fn read(text: &str, path: &Path) -> Result<Soup> {
-    let pieces = chunks(text, rayon::current_num_threads() * CHUNKS_PER_THREAD);
+    let mut start = 0;
+    let pieces: Vec<&str> = chunk_ends(text.as_bytes())
+        .into_iter()
+        .map(|end| {
+            // Every cut follows a `\n`, so it is a character boundary.
+            let piece = &text[start..end];
+            start = end;
+            piece
+        })
+        .collect();
     let counts: Vec<(usize, usize)> = pieces.par_iter().map(|p| count(p)).collect();
     let total: usize = counts.iter().map(|c| c.1).sum();
     let mut places = Vec::with_capacity(pieces.len());
@@ -93,27 +95,6 @@ pub fn read(text: &str, path: &Path) -> Result<Soup> {
         chunks.push(r.map_err(|cause| Error::bad_input(path, cause))?);
     }
     Ok(join(&chunks, total))
-}
-
-/// `text` cut after line ends into about `pieces` chunks (fewer where that
-/// would make them shorter than [`MIN_CHUNK_BYTES`]).
-fn chunks(text: &str, pieces: usize) -> Vec<&str> {
-    let target = text.len().div_ceil(pieces.max(1)).max(MIN_CHUNK_BYTES);
-    let mut out = Vec::new();
-    let mut rest = text;
-    while !rest.is_empty() {
-        let cut = match rest.as_bytes().get(target..) {
-            None => rest.len(),
-            Some(tail) => tail
-                .iter()
-                .position(|&b| b == b'\n')
-                .map_or(rest.len(), |i| target + i + 1),
-        };
-        let (head, tail) = rest.split_at(cut);
-        out.push(head);
-        rest = tail;
-    }
-    out
 }
 
 /// The line ends and the `v` lines of a chunk.
@@ -425,7 +406,7 @@ mod tests {
             40_000,
         );
         let cut = read_str(&obj).unwrap();
-        assert!(chunks(&obj, 8).len() > 4);
+        assert!(chunk_ends(obj.as_bytes()).len() > 1);
         assert_eq!(cut.positions, whole.positions);
         assert_eq!(cut.triangles, whole.triangles);
         assert_eq!(cut.triangle_parts, whole.triangle_parts);

@@ -16,6 +16,7 @@
 //! one disagreeing edge stays inconsistent ([`super::halfedge`] counts it).
 
 use super::halfedge::{half_edge_ends, half_edges_by_min_vertex};
+use rayon::prelude::*;
 
 /// Turns over the triangles of `triangles` (indexing `nv` vertices) that
 /// disagree with the orientation of their connected sheet, by swapping
@@ -85,36 +86,53 @@ pub fn orient(nv: usize, triangles: &mut [[u32; 3]]) -> usize {
 /// counting sort, [`half_edges_by_min_vertex`]) and each bucket grouped by
 /// the larger, as in [`super::halfedge`].
 fn links(nv: usize, triangles: &[[u32; 3]]) -> Vec<(u32, u32, bool)> {
-    let nh = triangles.len() * 3;
     let ends = |h: usize| half_edge_ends(triangles, h);
     let (start, bucket) = half_edges_by_min_vertex(nv, triangles);
-    let mut out = Vec::with_capacity(nh / 2);
-    let mut group: Vec<(u32, u32)> = Vec::new();
-    for v in 0..nv {
-        group.clear();
-        group.extend(
-            bucket[start[v] as usize..start[v + 1] as usize]
-                .iter()
-                .map(|&h| {
-                    let (a, b) = ends(h as usize);
-                    (a.max(b), h)
-                }),
-        );
-        group.sort_unstable();
-        let mut i = 0;
-        while i < group.len() {
-            let mut j = i + 1;
-            while j < group.len() && group[j].0 == group[i].0 {
-                j += 1;
+    // Buckets are independent: runs of them are grouped in parallel and
+    // the runs' links joined in vertex order, as a serial walk finds them.
+    let runs: Vec<Links> = (0..nv)
+        .into_par_iter()
+        .with_min_len(4096)
+        .fold(Links::default, |mut acc, v| {
+            acc.group.clear();
+            acc.group.extend(
+                bucket[start[v] as usize..start[v + 1] as usize]
+                    .iter()
+                    .map(|&h| {
+                        let (a, b) = ends(h as usize);
+                        (a.max(b), h)
+                    }),
+            );
+            acc.group.sort_unstable();
+            let g = &acc.group;
+            let mut i = 0;
+            while i < g.len() {
+                let mut j = i + 1;
+                while j < g.len() && g[j].0 == g[i].0 {
+                    j += 1;
+                }
+                if j - i == 2 {
+                    let (h0, h1) = (g[i].1 as usize, g[i + 1].1 as usize);
+                    acc.out
+                        .push(((h0 / 3) as u32, (h1 / 3) as u32, ends(h0).0 == ends(h1).0));
+                }
+                i = j;
             }
-            if j - i == 2 {
-                let (h0, h1) = (group[i].1 as usize, group[i + 1].1 as usize);
-                out.push(((h0 / 3) as u32, (h1 / 3) as u32, ends(h0).0 == ends(h1).0));
-            }
-            i = j;
-        }
+            acc
+        })
+        .collect();
+    let mut out = Vec::with_capacity(runs.iter().map(|r| r.out.len()).sum());
+    for r in runs {
+        out.extend(r.out);
     }
     out
+}
+
+/// The links found in a run of buckets, and a scratch group.
+#[derive(Default)]
+struct Links {
+    out: Vec<(u32, u32, bool)>,
+    group: Vec<(u32, u32)>,
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 //! mesh is refused with one line instead of exhausting memory.
 
 use crate::{Error, Result};
+use rayon::prelude::*;
 use std::path::Path;
 
 /// The default of `--max-triangles`: 20 million triangles (a 1 GiB binary
@@ -47,10 +48,32 @@ impl LoadLimits {
         Ok(())
     }
 
-    /// Scans text `bytes` once: refuses a line longer than the limit and,
-    /// with `obj_faces`, a file whose `f` lines make more triangles than
-    /// the limit (a polygon of n corners makes n − 2).
+    /// Refuses a line of text `bytes` longer than the limit and, with
+    /// `obj_faces`, a file whose `f` lines make more triangles than the
+    /// limit (a polygon of n corners makes n − 2). Chunks of lines are
+    /// measured in parallel; only a file over a limit is scanned again,
+    /// line by line, for the line to name.
     pub fn check_text(&self, path: &Path, bytes: &[u8], obj_faces: bool) -> Result<()> {
+        let (longest, triangles) = super::lines::chunks(bytes)
+            .par_iter()
+            .map(|chunk| {
+                chunk
+                    .split(|&b| b == b'\n')
+                    .fold((0u64, 0u64), |(l, t), line| {
+                        let faces = if obj_faces { face_triangles(line) } else { 0 };
+                        (l.max(line.len() as u64), t + faces)
+                    })
+            })
+            .reduce(|| (0, 0), |a, b| (a.0.max(b.0), a.1 + b.1));
+        if longest <= self.max_line_bytes && triangles <= self.max_triangles {
+            return Ok(());
+        }
+        self.first_violation(path, bytes, obj_faces)
+    }
+
+    /// The error for the first line of `bytes` that breaks a limit of
+    /// [`LoadLimits::check_text`], found line by line.
+    fn first_violation(&self, path: &Path, bytes: &[u8], obj_faces: bool) -> Result<()> {
         let mut triangles = 0u64;
         for (n, line) in bytes.split(|&b| b == b'\n').enumerate() {
             if line.len() as u64 > self.max_line_bytes {
@@ -125,5 +148,32 @@ mod tests {
             "m.obj: 3 triangles, over the limit of 2 (see --max-triangles)"
         );
         assert!(limits.check_triangles(p, 2).is_ok());
+    }
+
+    #[test]
+    fn limits_hold_across_the_chunks_a_large_file_is_measured_in() {
+        // 200 000 triangles over many chunks; the limit is crossed in the
+        // last face line, and a long line sits in the middle.
+        let mut text = String::new();
+        for _ in 0..100_000 {
+            text.push_str("f 1 2 3 4\n");
+        }
+        let p = Path::new("big.obj");
+        let fits = LoadLimits {
+            max_triangles: 200_000,
+            max_line_bytes: 20,
+        };
+        assert!(super::super::lines::chunks(text.as_bytes()).len() > 1);
+        assert!(fits.check_text(p, text.as_bytes(), true).is_ok());
+        let one_less = LoadLimits {
+            max_triangles: 199_999,
+            ..fits
+        };
+        let e = one_less.check_text(p, text.as_bytes(), true).unwrap_err();
+        assert!(e.to_string().contains("by line 100000"), "{e}");
+        let mut long = text.clone();
+        long.insert_str(500_000, &"#".repeat(30));
+        let e = fits.check_text(p, long.as_bytes(), true).unwrap_err();
+        assert!(e.to_string().contains("line 50001 is 39 bytes long"), "{e}");
     }
 }

@@ -5,6 +5,7 @@
 
 pub mod gltf;
 pub mod limits;
+pub mod lines;
 pub mod ply;
 pub mod sniff;
 pub mod stl;
