@@ -107,6 +107,22 @@ pub fn floor_f64(x: f64) -> f64 {
     inline::floor_f64(x)
 }
 
+/// `x.ceil() as usize` for 0 ≤ x < 2³¹: x truncated by the integer
+/// conversion, and one more where that went down.
+#[inline(always)]
+pub fn ceil_index(x: f32) -> usize {
+    debug_assert!((0.0..2_147_483_648.0).contains(&x), "{x}");
+    let t = x as i32;
+    (t + i32::from((t as f32) < x)) as usize
+}
+
+/// `x.floor() as usize` for 0 ≤ x < 2³¹ (truncation, for x ≥ 0).
+#[inline(always)]
+pub fn floor_index(x: f32) -> usize {
+    debug_assert!((0.0..2_147_483_648.0).contains(&x), "{x}");
+    x as i32 as usize
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -174,6 +190,19 @@ mod tests {
         for x in xs {
             assert!(same_f32(floor_f32(x), x.floor()), "floor({x:e})");
             assert!(same_f32(ceil_f32(x), x.ceil()), "ceil({x:e})");
+        }
+    }
+
+    #[test]
+    fn indices_are_the_floor_and_ceiling_of_non_negative_floats() {
+        let mut xs: Vec<f32> = edges_f32()
+            .into_iter()
+            .filter(|x| (0.0..2_147_483_648.0).contains(x))
+            .collect();
+        xs.extend(bits(200_000).map(|b| (b as u32 >> 8) as f32 / 256.0));
+        for x in xs {
+            assert_eq!(ceil_index(x), x.ceil() as usize, "ceil({x:e})");
+            assert_eq!(floor_index(x), x.floor() as usize, "floor({x:e})");
         }
     }
 

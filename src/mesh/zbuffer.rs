@@ -19,7 +19,7 @@
 //! pixel the mean grey of its s×s samples), so no full-size triangle buffer
 //! is ever allocated.
 
-use crate::rounding::{ceil_f32, floor_f32, floor_f64};
+use crate::rounding::{ceil_f32, ceil_index, floor_f32, floor_f64, floor_index};
 use rayon::prelude::*;
 
 /// Barycentric slack: triangles grow by this much so that float rounding
@@ -262,12 +262,20 @@ fn raster_triangle(
         let y = j as f32 + 0.5;
         // The samples of this row where every b_k ≥ −EPS: an interval of x.
         let (mut xl, mut xr) = (i0 as f32 + 0.5, i1 as f32 + 0.5);
+        // (A NaN bound, from an overflowing coefficient, fails both
+        // comparisons and is ignored, as `f32::max` and `min` ignore it.)
         for e in [e0, e1, e2] {
             let r = e.1 * y + e.2 + EPS;
             if e.0 > 0.0 {
-                xl = xl.max(-r / e.0);
+                let c = -r / e.0;
+                if c > xl {
+                    xl = c;
+                }
             } else if e.0 < 0.0 {
-                xr = xr.min(-r / e.0);
+                let c = -r / e.0;
+                if c < xr {
+                    xr = c;
+                }
             } else if r < 0.0 {
                 xr = f32::NEG_INFINITY;
             }
@@ -275,7 +283,9 @@ fn raster_triangle(
         if xr < xl {
             continue;
         }
-        let (a, b) = (ceil_f32(xl - 0.5) as usize, floor_f32(xr - 0.5) as usize);
+        // 0.5 ≤ xl ≤ xr ≤ w − 0.5 here, so both ends are whole samples
+        // ceil(xl − ½) and floor(xr − ½) in 0..w.
+        let (a, b) = (ceil_index(xl - 0.5), floor_index(xr - 0.5));
         if b < a {
             continue;
         }
