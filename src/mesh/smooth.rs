@@ -57,15 +57,22 @@ pub fn diffuse<const N: usize>(
     steps: usize,
 ) -> Vec<[f32; N]> {
     let mut cur = values.to_vec();
+    if steps == 0 {
+        return cur;
+    }
+    let weight: Vec<f32> = area.iter().map(|a| a.max(0.0)).collect();
+    // Two buffers taken in turn: a fresh one each step would be a fresh
+    // mapping (over malloc's threshold), its pages faulted in again.
+    let mut next = cur.clone();
     for _ in 0..steps {
-        cur = (0..cur.len())
-            .into_par_iter()
+        next.par_iter_mut()
             .with_min_len(1024)
-            .map(|v| {
+            .enumerate()
+            .for_each(|(v, out)| {
                 let mut sum = [0f32; N];
                 let mut wsum = 0f32;
                 let mut add = |j: usize| {
-                    let a = area[j].max(0.0);
+                    let a = weight[j];
                     for (s, x) in sum.iter_mut().zip(&cur[j]) {
                         *s += a * x;
                     }
@@ -75,13 +82,13 @@ pub fn diffuse<const N: usize>(
                 for &j in he.neighbours(v) {
                     add(j as usize);
                 }
-                if wsum > 0.0 {
+                *out = if wsum > 0.0 {
                     sum.map(|s| s / wsum)
                 } else {
                     cur[v]
-                }
-            })
-            .collect();
+                };
+            });
+        std::mem::swap(&mut cur, &mut next);
     }
     cur
 }
