@@ -260,23 +260,21 @@ pub(super) fn half_edge_ends(triangles: &[[u32; 3]], h: usize) -> (u32, u32) {
 /// vertex v, in increasing order.
 pub(super) fn half_edges_by_min_vertex(nv: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
     let nh = triangles.len() * 3;
-    // Each half-edge's smaller vertex, once (in parallel), for both passes.
-    let mins: Vec<u32> = triangles
-        .par_iter()
-        .with_min_len(4096)
-        .flat_map_iter(|t| [t[0].min(t[1]), t[1].min(t[2]), t[2].min(t[0])])
-        .collect();
-    debug_assert_eq!(mins.len(), nh);
+    // Half-edge h = 3t + k runs from corner k of triangle t to the next:
+    // walking the triangles in order visits h in order, with no division.
+    let mins = |t: &[u32; 3]| [t[0].min(t[1]), t[1].min(t[2]), t[2].min(t[0])];
     let mut start = vec![0u32; nv + 1];
-    for &m in &mins {
-        start[m as usize + 1] += 1;
+    for t in triangles {
+        for m in mins(t) {
+            start[m as usize + 1] += 1;
+        }
     }
     for v in 0..nv {
         start[v + 1] += start[v];
     }
     let mut fill = start.clone();
     let mut bucket = vec![0u32; nh];
-    for (h, &m) in mins.iter().enumerate() {
+    for (h, m) in triangles.iter().flat_map(mins).enumerate() {
         let m = m as usize;
         bucket[fill[m] as usize] = h as u32;
         fill[m] += 1;

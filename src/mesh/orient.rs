@@ -22,14 +22,15 @@ use rayon::prelude::*;
 /// disagree with the orientation of their connected sheet, by swapping
 /// their last two corners. Returns how many were turned.
 pub fn orient(nv: usize, triangles: &mut [[u32; 3]]) -> usize {
-    let links = links(nv, triangles);
-    if links.iter().all(|l| !l.2) {
+    let runs = links(nv, triangles);
+    let links = || runs.iter().flatten();
+    if links().all(|l| !l.2) {
         return 0;
     }
     let nt = triangles.len();
     // Links per triangle, compressed.
     let mut start = vec![0u32; nt + 1];
-    for &(a, b, _) in &links {
+    for &(a, b, _) in links() {
         start[a as usize + 1] += 1;
         start[b as usize + 1] += 1;
     }
@@ -38,7 +39,7 @@ pub fn orient(nv: usize, triangles: &mut [[u32; 3]]) -> usize {
     }
     let mut fill = start.clone();
     let mut adj = vec![(0u32, false); start[nt] as usize];
-    for &(a, b, same) in &links {
+    for &(a, b, same) in links() {
         adj[fill[a as usize] as usize] = (b, same);
         fill[a as usize] += 1;
         adj[fill[b as usize] as usize] = (a, same);
@@ -82,15 +83,15 @@ pub fn orient(nv: usize, triangles: &mut [[u32; 3]]) -> usize {
 }
 
 /// (triangle, triangle, runs the edge the same way) for every edge exactly
-/// two triangles share. Half-edges are bucketed by their smaller vertex (a
+/// two triangles share, in runs of consecutive buckets. Half-edges are bucketed by their smaller vertex (a
 /// counting sort, [`half_edges_by_min_vertex`]) and each bucket grouped by
 /// the larger, as in [`super::halfedge`].
-fn links(nv: usize, triangles: &[[u32; 3]]) -> Vec<(u32, u32, bool)> {
+fn links(nv: usize, triangles: &[[u32; 3]]) -> Vec<Vec<(u32, u32, bool)>> {
     let ends = |h: usize| half_edge_ends(triangles, h);
     let (start, bucket) = half_edges_by_min_vertex(nv, triangles);
-    // Buckets are independent: runs of them are grouped in parallel and
-    // the runs' links joined in vertex order, as a serial walk finds them.
-    let runs: Vec<Links> = (0..nv)
+    // Buckets are independent: runs of them are grouped in parallel; the
+    // runs, in vertex order, hold the links as a serial walk finds them.
+    (0..nv)
         .into_par_iter()
         .with_min_len(4096)
         .fold(Links::default, |mut acc, v| {
@@ -120,12 +121,8 @@ fn links(nv: usize, triangles: &[[u32; 3]]) -> Vec<(u32, u32, bool)> {
             }
             acc
         })
-        .collect();
-    let mut out = Vec::with_capacity(runs.iter().map(|r| r.out.len()).sum());
-    for r in runs {
-        out.extend(r.out);
-    }
-    out
+        .map(|r| r.out)
+        .collect()
 }
 
 /// The links found in a run of buckets, and a scratch group.
