@@ -116,23 +116,24 @@ impl HalfEdgeMesh {
             .into_par_iter()
             .with_min_len(4096)
             .fold(Grouped::default, |mut acc, v| {
+                // Each half-edge with its larger vertex, sorted by (larger
+                // vertex, half-edge): the key made once, not per comparison.
                 acc.scratch.clear();
                 acc.scratch
-                    .extend_from_slice(&bucket[start[v] as usize..start[v + 1] as usize]);
-                acc.scratch.sort_unstable_by_key(|&h| {
-                    let (a, c) = ends(h as usize);
-                    (a.max(c), h)
-                });
+                    .extend(
+                        bucket[start[v] as usize..start[v + 1] as usize]
+                            .iter()
+                            .map(|&h| {
+                                let (a, c) = ends(h as usize);
+                                (a.max(c), h)
+                            }),
+                    );
+                acc.scratch.sort_unstable();
                 let b = std::mem::take(&mut acc.scratch);
                 let mut i = 0;
                 while i < b.len() {
-                    let (a0, c0) = ends(b[i] as usize);
-                    let hi = a0.max(c0);
                     let mut j = i + 1;
-                    while j < b.len() && {
-                        let (a, c) = ends(b[j] as usize);
-                        a.max(c) == hi
-                    } {
+                    while j < b.len() && b[j].0 == b[i].0 {
                         j += 1;
                     }
                     acc.group(&b[i..j], ends);
@@ -214,19 +215,21 @@ struct Grouped {
     inconsistent: usize,
     /// (first entry in `edges`, number of entries) of each fan.
     fans: Vec<(u32, u32)>,
-    scratch: Vec<u32>,
+    /// (larger vertex, half-edge) of the bucket being grouped.
+    scratch: Vec<(u32, u32)>,
 }
 
 impl Grouped {
-    /// One vertex pair's half-edges `g`: a manifold edge when there are two
-    /// running opposite ways, a boundary for one, else a fan of one edge
-    /// without a twin per half-edge.
-    fn group(&mut self, g: &[u32], ends: impl Fn(usize) -> (u32, u32)) {
-        let (a0, c0) = ends(g[0] as usize);
-        if g.len() == 2 && ends(g[1] as usize).0 != a0 {
+    /// One vertex pair's half-edges `g` (each beside the pair's larger
+    /// vertex): a manifold edge when there are two running opposite ways, a
+    /// boundary for one, else a fan of one edge without a twin per
+    /// half-edge.
+    fn group(&mut self, g: &[(u32, u32)], ends: impl Fn(usize) -> (u32, u32)) {
+        let (a0, c0) = ends(g[0].1 as usize);
+        if g.len() == 2 && ends(g[1].1 as usize).0 != a0 {
             self.edges.push(Edge {
                 v: [a0, c0],
-                half: [g[0], g[1]],
+                half: [g[0].1, g[1].1],
             });
             return;
         }
@@ -238,7 +241,7 @@ impl Grouped {
         if g.len() >= 2 {
             self.fans.push((self.edges.len() as u32, g.len() as u32));
         }
-        for &h in g {
+        for &(_, h) in g {
             let (a, c) = ends(h as usize);
             self.edges.push(Edge {
                 v: [a, c],
