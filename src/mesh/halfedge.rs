@@ -116,28 +116,14 @@ impl HalfEdgeMesh {
             .into_par_iter()
             .with_min_len(4096)
             .fold(Grouped::default, |mut acc, v| {
-                // Each half-edge with its larger vertex, sorted by (larger
-                // vertex, half-edge): the key made once, not per comparison.
-                acc.scratch.clear();
-                acc.scratch
-                    .extend(
-                        bucket[start[v] as usize..start[v + 1] as usize]
-                            .iter()
-                            .map(|&h| {
-                                let (a, c) = ends(h as usize);
-                                (a.max(c), h)
-                            }),
-                    );
-                acc.scratch.sort_unstable();
+                by_max_vertex(
+                    tris,
+                    &bucket[start[v] as usize..start[v + 1] as usize],
+                    &mut acc.scratch,
+                );
                 let b = std::mem::take(&mut acc.scratch);
-                let mut i = 0;
-                while i < b.len() {
-                    let mut j = i + 1;
-                    while j < b.len() && b[j].0 == b[i].0 {
-                        j += 1;
-                    }
-                    acc.group(&b[i..j], ends);
-                    i = j;
+                for pair in b.chunk_by(|x, y| x.0 == y.0) {
+                    acc.group(pair, ends);
                 }
                 acc.scratch = b;
                 acc
@@ -256,6 +242,20 @@ impl Grouped {
 pub(super) fn half_edge_ends(triangles: &[[u32; 3]], h: usize) -> (u32, u32) {
     let t = triangles[h / 3];
     (t[h % 3], t[(h + 1) % 3])
+}
+
+/// The half-edges of one min-vertex `bucket` into `out` as (larger vertex,
+/// half-edge), sorted: each vertex pair's half-edges are then one run
+/// (`chunk_by` on the first), in half-edge order. The key is made once,
+/// not at every comparison. Shared by [`HalfEdgeMesh::build`] and
+/// [`super::orient`].
+pub(super) fn by_max_vertex(triangles: &[[u32; 3]], bucket: &[u32], out: &mut Vec<(u32, u32)>) {
+    out.clear();
+    out.extend(bucket.iter().map(|&h| {
+        let (a, c) = half_edge_ends(triangles, h as usize);
+        (a.max(c), h)
+    }));
+    out.sort_unstable();
 }
 
 /// The half-edges of `triangles` bucketed by their smaller vertex, in O(n)

@@ -15,7 +15,7 @@
 //! (a Möbius band) keeps the first turn found at each triangle, and its
 //! one disagreeing edge stays inconsistent ([`super::halfedge`] counts it).
 
-use super::halfedge::{half_edge_ends, half_edges_by_min_vertex};
+use super::halfedge::{by_max_vertex, half_edge_ends, half_edges_by_min_vertex};
 use rayon::prelude::*;
 
 /// Turns over the triangles of `triangles` (indexing `nv` vertices) that
@@ -95,29 +95,17 @@ fn links(nv: usize, triangles: &[[u32; 3]]) -> Vec<Vec<(u32, u32, bool)>> {
         .into_par_iter()
         .with_min_len(4096)
         .fold(Links::default, |mut acc, v| {
-            acc.group.clear();
-            acc.group.extend(
-                bucket[start[v] as usize..start[v + 1] as usize]
-                    .iter()
-                    .map(|&h| {
-                        let (a, b) = ends(h as usize);
-                        (a.max(b), h)
-                    }),
+            by_max_vertex(
+                triangles,
+                &bucket[start[v] as usize..start[v + 1] as usize],
+                &mut acc.group,
             );
-            acc.group.sort_unstable();
-            let g = &acc.group;
-            let mut i = 0;
-            while i < g.len() {
-                let mut j = i + 1;
-                while j < g.len() && g[j].0 == g[i].0 {
-                    j += 1;
-                }
-                if j - i == 2 {
-                    let (h0, h1) = (g[i].1 as usize, g[i + 1].1 as usize);
+            for pair in acc.group.chunk_by(|x, y| x.0 == y.0) {
+                if let [(_, h0), (_, h1)] = *pair {
+                    let (h0, h1) = (h0 as usize, h1 as usize);
                     acc.out
                         .push(((h0 / 3) as u32, (h1 / 3) as u32, ends(h0).0 == ends(h1).0));
                 }
-                i = j;
             }
             acc
         })
