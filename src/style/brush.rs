@@ -2,8 +2,7 @@
 //! outline with tapered or round ends, fitted with few cubic Béziers.
 
 use kurbo::{
-    Arc, BezPath, CubicBez, ParamCurve, ParamCurveArclen, ParamCurveDeriv, PathEl, PathSeg, Point,
-    Vec2,
+    Arc, BezPath, CubicBez, ParamCurve, ParamCurveArclen, ParamCurveDeriv, PathSeg, Point, Vec2,
 };
 
 /// How a stroke's ends and width are shaped.
@@ -178,6 +177,15 @@ fn normal_at(c: &CubicBez, t: f64) -> Vec2 {
     Vec2::new(-d.y, d.x) / d.hypot().max(1e-12)
 }
 
+/// A piece of the centre line that [`gentle_pieces`] keeps: the cubic, its
+/// unit normals at its ends and the half-width at its parameters 0, 1/3,
+/// 2/3 and 1, measured once and used by both sides of the outline.
+struct Piece {
+    cubic: CubicBez,
+    normals: [Vec2; 2],
+    half_widths: [f64; 4],
+}
+
 /// Splits `c` (global parameters t0..t1) until no piece turns by more than
 /// ~15° and the half-width along each piece follows a cubic within
 /// `tolerance`, so that moving its control points along the end normals
@@ -188,7 +196,7 @@ fn gentle_pieces(
     tolerance: f64,
     (t0, t1): (f64, f64),
     depth: u32,
-    out: &mut Vec<(CubicBez, f64, f64)>,
+    out: &mut Vec<Piece>,
 ) {
     let (n0, n1) = (normal_at(&c, 0.0), normal_at(&c, 1.0));
     let nm = normal_at(&c, 0.5);
@@ -197,7 +205,11 @@ fn gentle_pieces(
     let (w0, w1, w2, w3) = (at(0.0), at(1.0 / 3.0), at(2.0 / 3.0), at(1.0));
     let width_error = (at(0.5) - (w0 + 3.0 * w1 + 3.0 * w2 + w3) / 8.0).abs();
     if depth >= 6 || (turn > 0.966 && width_error < tolerance) {
-        out.push((c, t0, t1));
+        out.push(Piece {
+            cubic: c,
+            normals: [n0, n1],
+            half_widths: [w0, w1, w2, w3],
+        });
         return;
     }
     let (a, b) = c.subdivide();
@@ -206,29 +218,64 @@ fn gentle_pieces(
     gentle_pieces(b, half_width, tolerance, (tm, t1), depth + 1, out);
 }
 
-/// One side of the outline: each piece's control points moved along the
-/// piece's end normals by the half-width at their parameter. One cubic per
-/// piece, so the outline has as few nodes as the centre line.
-fn offset_side(
-    pieces: &[(CubicBez, f64, f64)],
-    half_width: &dyn Fn(f64) -> f64,
-    side: f64,
-) -> BezPath {
-    let mut out = BezPath::new();
-    for (i, (c, t0, t1)) in pieces.iter().enumerate() {
-        let (n0, n1) = (normal_at(c, 0.0) * side, normal_at(c, 1.0) * side);
-        let at = |f: f64| half_width(t0 + f * (t1 - t0));
-        let p0 = c.p0 + n0 * at(0.0);
+/// One side of a piece's offset: its control points moved along the
+/// piece's end normals (times `side`, +1 left, −1 right) by the half-width
+/// at their parameter.
+fn offset(piece: &Piece, side: f64) -> [Point; 4] {
+    let c = &piece.cubic;
+    let (n0, n1) = (piece.normals[0] * side, piece.normals[1] * side);
+    let [w0, w1, w2, w3] = piece.half_widths;
+    [
+        c.p0 + n0 * w0,
+        c.p1 + n0 * w1,
+        c.p2 + n1 * w2,
+        c.p3 + n1 * w3,
+    ]
+}
+
+/// Appends one side of the outline from its start: a move to the first
+/// piece's offset start, then one cubic per piece (so the outline has as
+/// few nodes as the centre line). Returns the side's end.
+fn push_side(out: &mut BezPath, pieces: &[Piece], side: f64) -> Point {
+    let mut end = Point::ZERO;
+    for (i, piece) in pieces.iter().enumerate() {
+        let [p0, p1, p2, p3] = offset(piece, side);
         if i == 0 {
             out.move_to(p0);
         }
-        out.curve_to(
-            c.p1 + n0 * at(1.0 / 3.0),
-            c.p2 + n1 * at(2.0 / 3.0),
-            c.p3 + n1 * at(1.0),
-        );
+        out.curve_to(p1, p2, p3);
+        end = p3;
     }
-    out
+    end
+}
+
+/// Appends one side of the outline backwards from its end, beginning with
+/// `begin` (a move for a ring's inner loop, a line from the cap for an open
+/// stroke); the same points as `BezPath::reverse_subpaths` of the side that
+/// [`push_side`] writes, whose cubics start where the one before ends.
+/// Returns the side's start.
+fn push_side_reversed(
+    out: &mut BezPath,
+    pieces: &[Piece],
+    side: f64,
+    begin: fn(&mut BezPath, Point),
+) -> Point {
+    let Some(last) = pieces.last() else {
+        return Point::ZERO;
+    };
+    begin(out, offset(last, side)[3]);
+    let mut first = Point::ZERO;
+    for i in (0..pieces.len()).rev() {
+        let [p0, p1, p2, _] = offset(&pieces[i], side);
+        let start = if i > 0 {
+            offset(&pieces[i - 1], side)[3]
+        } else {
+            first = p0;
+            p0
+        };
+        out.curve_to(p2, p1, start);
+    }
+    first
 }
 
 /// The filled outline of a stroke: `curve` with full width `width` scaled by
@@ -249,36 +296,29 @@ pub fn outline(
     let tapered = centre.tapers(width, closed, brush);
     let n = centre.cubics.len() as f64;
     let tolerance = outline_tolerance(width);
-    let mut pieces = Vec::new();
+    // Most cubics of a centre line split into a few pieces.
+    let mut pieces = Vec::with_capacity(4 * centre.cubics.len());
     for (k, c) in centre.cubics.iter().enumerate() {
         let range = (k as f64 / n, (k + 1) as f64 / n);
         gentle_pieces(*c, &half_width, tolerance, range, 0, &mut pieces);
     }
-    let left = offset_side(&pieces, &half_width, 1.0);
-    let right = offset_side(&pieces, &half_width, -1.0);
-    let mut out = BezPath::new();
+    // Two sides, their ends, and their caps.
+    let mut out = BezPath::with_capacity(2 * pieces.len() + 16);
+    let left_end = push_side(&mut out, &pieces, 1.0);
     if closed {
-        out.extend(left.elements().iter().copied());
         out.close_path();
-        out.extend(right.reverse_subpaths().elements().iter().copied());
+        push_side_reversed(&mut out, &pieces, -1.0, |o, p| o.move_to(p));
         out.close_path();
         return out;
     }
     let start = centre.cubics[0].p0;
     let end = centre.cubics[centre.cubics.len() - 1].p3;
-    out.extend(left.elements().iter().copied());
     if !tapered {
-        round_cap(&mut out, end, left_end(&left), half_width(1.0));
+        round_cap(&mut out, end, left_end, half_width(1.0));
     }
-    let reversed = right.reverse_subpaths();
-    for el in reversed.elements() {
-        match el {
-            PathEl::MoveTo(p) => out.line_to(*p),
-            other => out.push(*other),
-        }
-    }
+    let right_start = push_side_reversed(&mut out, &pieces, -1.0, |o, p| o.line_to(p));
     if !tapered {
-        round_cap(&mut out, start, left_end(&reversed), half_width(0.0));
+        round_cap(&mut out, start, right_start, half_width(0.0));
     }
     out.close_path();
     out
@@ -289,10 +329,6 @@ pub fn outline(
 /// stroke's own scale, and half the nodes of a tenth of that.
 pub(super) fn outline_tolerance(width: f64) -> f64 {
     0.05 * width + 0.02
-}
-
-fn left_end(path: &BezPath) -> Point {
-    path.segments().last().map_or(Point::ZERO, |s| s.end())
 }
 
 /// A half circle of radius `r` around `centre`, from `from` onwards,
