@@ -8,6 +8,7 @@
 //! name and number be chosen here.
 
 use super::page::{Placement, MM_PER_INCH};
+use super::pdf_path::{length, PathWriter, UNITS_PER_PX};
 use super::plot::Plan;
 use super::raster::{texture_factor, PAPER_SHADE};
 use super::svg::mark_outline;
@@ -15,7 +16,6 @@ use super::OutputOptions;
 use crate::style::{Mark, Style, Texture};
 use crate::vocabulary::Layer;
 use crate::{Drawing, Error, LineKind, PartLayers, Result, SourceImage};
-use kurbo::{BezPath, PathEl};
 use pdf_writer::types::{BlendMode, LineCapStyle, LineJoinStyle};
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, TextStr};
 use rayon::prelude::*;
@@ -69,73 +69,28 @@ fn alpha_index(opacity: f64) -> u8 {
     (opacity.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
-fn alpha_name(i: u8) -> String {
-    format!("a{i}")
+/// The name of opacity index `i`'s graphics state, `a0` to `a255`, made
+/// without a heap allocation (it is written before most outlines).
+struct AlphaName {
+    bytes: [u8; 4],
+    len: usize,
 }
 
-/// Appends `path` to the content stream.
-fn draw_path(content: &mut Content, path: &BezPath) {
-    let mut current = kurbo::Point::ZERO;
-    let mut subpath_start = kurbo::Point::ZERO;
-    for el in path.elements() {
-        match *el {
-            PathEl::MoveTo(p) => {
-                content.move_to(coord(p.x), coord(p.y));
-                (current, subpath_start) = (p, p);
-            }
-            PathEl::LineTo(p) => {
-                content.line_to(coord(p.x), coord(p.y));
-                current = p;
-            }
-            PathEl::QuadTo(a, p) => {
-                // Raise to a cubic: PDF has no quadratic operator.
-                let q = kurbo::QuadBez::new(current, a, p).raise();
-                content.cubic_to(
-                    coord(q.p1.x),
-                    coord(q.p1.y),
-                    coord(q.p2.x),
-                    coord(q.p2.y),
-                    coord(p.x),
-                    coord(p.y),
-                );
-                current = p;
-            }
-            PathEl::CurveTo(a, b, p) => {
-                content.cubic_to(
-                    coord(a.x),
-                    coord(a.y),
-                    coord(b.x),
-                    coord(b.y),
-                    coord(p.x),
-                    coord(p.y),
-                );
-                current = p;
-            }
-            PathEl::ClosePath => {
-                content.close_path();
-                current = subpath_start;
-            }
+impl AlphaName {
+    fn new(i: u8) -> AlphaName {
+        let mut bytes = *b"a000";
+        let mut buffer = itoa::Buffer::new();
+        let digits = buffer.format(i).as_bytes();
+        bytes[1..=digits.len()].copy_from_slice(digits);
+        AlphaName {
+            bytes,
+            len: 1 + digits.len(),
         }
     }
-}
 
-/// User-space units per canvas pixel inside the layers of paths (see
-/// [`begin_paths`]): there a coordinate is a whole number of thousandths of
-/// a pixel, the precision the SVG writes. pdf-writer prints a whole number
-/// with itoa, with no decimal point, so the content stream is a seventh
-/// shorter than with decimals and is written and compressed faster.
-const UNITS_PER_PX: f64 = 1000.0;
-
-/// A canvas coordinate in whole thousandths of a pixel, kept within
-/// ±2·10⁹ so that it stays an integer operand (PDF's integer limit is
-/// ±2³¹) even for a wild curve.
-fn coord(v: f64) -> f32 {
-    (v * UNITS_PER_PX).round().clamp(-2e9, 2e9) as f32
-}
-
-/// A canvas length (a line width) in the units of [`coord`].
-fn length(v: f64) -> f32 {
-    (v * UNITS_PER_PX) as f32
+    fn as_bytes(&self) -> &[u8] {
+        &self.bytes[..self.len]
+    }
 }
 
 /// Opens a layer of paths: saves the graphics state and scales user space
@@ -270,10 +225,11 @@ pub fn write(
                     if plan.is_some() && drawing.strokes[m.stroke].visible {
                         Vec::new()
                     } else {
-                        ops(|c| {
-                            draw_path(c, &mark_outline(m));
-                            c.fill_nonzero();
-                        })
+                        let mut bytes = Vec::new();
+                        let mut writer = PathWriter::new(&mut bytes);
+                        writer.path(&mark_outline(m));
+                        writer.paint(b"f");
+                        bytes
                     }
                 })
                 .collect()
@@ -289,13 +245,15 @@ pub fn write(
             let Some(m) = ms.first() else {
                 return Vec::new();
             };
-            ops(|c| {
-                c.set_parameters(Name(alpha_name(alpha_index(m.opacity)).as_bytes()));
+            let mut bytes = ops(|c| {
+                c.set_parameters(Name(AlphaName::new(alpha_index(m.opacity)).as_bytes()));
                 colours.stroke(c, m.colour);
                 c.set_line_width(length(m.width));
-                draw_path(c, &st.curve);
-                c.stroke();
-            })
+            });
+            let mut writer = PathWriter::new(&mut bytes);
+            writer.path(&st.curve);
+            writer.paint(b"S");
+            bytes
         })
         .collect();
 
@@ -355,7 +313,7 @@ pub fn write(
                 // The page in canvas units, as the SVG's paper layer.
                 let [x, y, w, h] = placement.page_in_canvas().map(|v| v as f32);
                 raw.extend(ops(|c| {
-                    c.set_parameters(Name(alpha_name(255).as_bytes()));
+                    c.set_parameters(Name(AlphaName::new(255).as_bytes()));
                     colours.fill(c, style.paper);
                     c.rect(x, y, w, h);
                     c.fill_nonzero();
@@ -393,7 +351,7 @@ pub fn write(
             Layer::Lines | Layer::Hidden => {
                 let visible = *layer == Layer::Lines;
                 match plan {
-                    Some(plan) if visible => raw.extend(ops(|c| pens(c, plan, colours))),
+                    Some(plan) if visible => pens(&mut raw, plan, colours),
                     _ => fills(
                         &mut raw, drawing, marks, &fill_ops, visible, None, colours, texture,
                     ),
@@ -483,7 +441,7 @@ pub fn write(
         {
             let mut g = res.ext_g_states();
             for (a, id) in &gs_ids {
-                g.pair(Name(alpha_name(*a).as_bytes()), *id);
+                g.pair(Name(AlphaName::new(*a).as_bytes()), *id);
             }
             if grain.is_some() {
                 g.pair(Name(b"grain"), grain_gs_id);
@@ -664,7 +622,7 @@ fn fills(
                             colours.fill(c, m.colour);
                         }
                         if alpha_changed {
-                            c.set_parameters(Name(alpha_name(a).as_bytes()));
+                            c.set_parameters(Name(AlphaName::new(a).as_bytes()));
                         }
                     }));
                 }
@@ -688,16 +646,21 @@ fn ops(write: impl FnOnce(&mut Content)) -> Vec<u8> {
 }
 
 /// The pen paths, stroked at each pen's width.
-fn pens(content: &mut Content, plan: &Plan, colours: Colours) {
-    content.set_line_cap(LineCapStyle::RoundCap);
-    content.set_line_join(LineJoinStyle::RoundJoin);
-    content.set_parameters(Name(alpha_name(255).as_bytes()));
+fn pens(out: &mut Vec<u8>, plan: &Plan, colours: Colours) {
+    out.extend(ops(|c| {
+        c.set_line_cap(LineCapStyle::RoundCap);
+        c.set_line_join(LineJoinStyle::RoundJoin);
+        c.set_parameters(Name(AlphaName::new(255).as_bytes()));
+    }));
     for pen in &plan.pens {
-        colours.stroke(content, pen.colour);
-        content.set_line_width(length(pen.width));
+        out.extend(ops(|c| {
+            colours.stroke(c, pen.colour);
+            c.set_line_width(length(pen.width));
+        }));
+        let mut writer = PathWriter::new(out);
         for path in &pen.paths {
-            draw_path(content, &path.curve);
-            content.stroke();
+            writer.path(&path.curve);
+            writer.paint(b"S");
         }
     }
 }
@@ -714,29 +677,5 @@ mod tests {
         assert!((k - (1.0 - 26.0 / 255.0)).abs() < 1e-6);
         let [c, _, _, k] = Colours::cmyk([0, 255, 255]);
         assert_eq!((c, k), (1.0, 0.0));
-    }
-
-    #[test]
-    fn quadratics_become_the_equal_cubic_from_the_current_point() {
-        let mut path = BezPath::new();
-        path.move_to((0.0, 0.0));
-        path.quad_to((3.0, 6.0), (6.0, 0.0));
-        let mut content = Content::new();
-        draw_path(&mut content, &path);
-        let text = String::from_utf8(content.finish().to_vec()).unwrap();
-        // The cubic of a quadratic has its controls 2/3 of the way to the
-        // quadratic's control from each end.
-        assert!(text.contains("2000 4000 4000 4000 6000 0 c"), "{text}");
-    }
-
-    #[test]
-    fn coordinates_are_whole_thousandths_of_a_pixel() {
-        assert_eq!(coord(1.23456), 1235.0);
-        assert_eq!(coord(-0.0004), 0.0);
-        assert_eq!(coord(1e12), 2e9);
-        let mut content = Content::new();
-        content.move_to(coord(512.3456), coord(-3.0));
-        let text = String::from_utf8(content.finish().to_vec()).unwrap();
-        assert_eq!(text, "512346 -3000 m");
     }
 }
