@@ -5,6 +5,7 @@
 pub mod editable;
 pub mod page;
 pub mod pdf;
+mod pdf_content;
 mod pdf_path;
 pub mod plot;
 pub mod png;

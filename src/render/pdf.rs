@@ -8,17 +8,16 @@
 //! name and number be chosen here.
 
 use super::page::{Placement, MM_PER_INCH};
-use super::pdf_path::{length, PathWriter, UNITS_PER_PX};
+use super::pdf_content::{zlib, PageContent};
+use super::pdf_path::{length, UNITS_PER_PX};
 use super::plot::Plan;
 use super::raster::{texture_factor, PAPER_SHADE};
-use super::svg::mark_outline;
 use super::OutputOptions;
 use crate::style::{Mark, Style, Texture};
 use crate::vocabulary::Layer;
 use crate::{Drawing, Error, LineKind, PartLayers, Result, SourceImage};
 use pdf_writer::types::{BlendMode, LineCapStyle, LineJoinStyle};
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, TextStr};
-use rayon::prelude::*;
 use std::collections::BTreeSet;
 
 /// Points per mm.
@@ -26,7 +25,7 @@ const PT_PER_MM: f64 = 72.0 / MM_PER_INCH;
 
 /// How fill colours are written.
 #[derive(Clone, Copy)]
-struct Colours {
+pub(super) struct Colours {
     cmyk: bool,
 }
 
@@ -53,7 +52,7 @@ impl Colours {
         }
     }
 
-    fn stroke(self, content: &mut Content, c: [u8; 3]) {
+    pub(super) fn stroke(self, content: &mut Content, c: [u8; 3]) {
         if self.cmyk {
             let [c, m, y, k] = Colours::cmyk(c);
             content.set_stroke_cmyk(c, m, y, k);
@@ -65,19 +64,19 @@ impl Colours {
 }
 
 /// An opacity as the index (0..=255) of its shared graphics state.
-fn alpha_index(opacity: f64) -> u8 {
+pub(super) fn alpha_index(opacity: f64) -> u8 {
     (opacity.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
 /// The name of opacity index `i`'s graphics state, `a0` to `a255`, made
 /// without a heap allocation (it is written before most outlines).
-struct AlphaName {
+pub(super) struct AlphaName {
     bytes: [u8; 4],
     len: usize,
 }
 
 impl AlphaName {
-    fn new(i: u8) -> AlphaName {
+    pub(super) fn new(i: u8) -> AlphaName {
         let mut bytes = *b"a000";
         let mut buffer = itoa::Buffer::new();
         let digits = buffer.format(i).as_bytes();
@@ -88,7 +87,7 @@ impl AlphaName {
         }
     }
 
-    fn as_bytes(&self) -> &[u8] {
+    pub(super) fn as_bytes(&self) -> &[u8] {
         &self.bytes[..self.len]
     }
 }
@@ -215,112 +214,81 @@ pub fn write(
     );
     alphas.insert(255);
 
-    // The bytes of every outline (and centre line) are written in parallel;
-    // the layers and state changes between them are stitched in order.
-    let fill_ops: Vec<Vec<Vec<u8>>> = marks
-        .par_iter()
-        .map(|ms| {
-            ms.iter()
-                .map(|m| {
-                    if plan.is_some() && drawing.strokes[m.stroke].visible {
-                        Vec::new()
-                    } else {
-                        let mut bytes = Vec::new();
-                        let mut writer = PathWriter::new(&mut bytes);
-                        writer.path(&mark_outline(m));
-                        writer.paint(b"f");
-                        bytes
-                    }
-                })
-                .collect()
-        })
-        .collect();
-    // Centre lines of exactly the drawn strokes, each in its first mark's
-    // colour, width and opacity (as in the SVG).
-    let centre_ops: Vec<Vec<u8>> = drawing
-        .strokes
-        .par_iter()
-        .zip(marks)
-        .map(|(st, ms)| {
-            let Some(m) = ms.first() else {
-                return Vec::new();
-            };
-            let mut bytes = ops(|c| {
-                c.set_parameters(Name(AlphaName::new(alpha_index(m.opacity)).as_bytes()));
-                colours.stroke(c, m.colour);
-                c.set_line_width(length(m.width));
-            });
-            let mut writer = PathWriter::new(&mut bytes);
-            writer.path(&st.curve);
-            writer.paint(b"S");
-            bytes
-        })
-        .collect();
-
-    let mut raw = ops(|c| {
+    // The content in order; the outlines are written later, in parallel.
+    let mut content = PageContent::new(colours);
+    content.ops(|c| {
         c.transform([k, 0.0, 0.0, -k, left, ph - top]);
     });
     let source = source_rgb(drawing);
     for (i, layer) in layer_list.iter().enumerate() {
         let of_paths = matches!(layer, Layer::Lines | Layer::Hidden | Layer::Centerlines);
-        raw.extend(ops(|c| {
+        content.ops(|c| {
             c.begin_marked_content_with_properties(Name(b"OC"))
                 .properties_named(Name(format!("oc{i}").as_bytes()));
             if of_paths {
                 begin_paths(c);
             }
-        }));
+        });
         if !subs[i].is_empty() {
             let parts = parts.unwrap_or_else(|| unreachable!("sub-layers come from parts"));
             let visible = *layer == Layer::Lines;
             if *layer == Layer::Centerlines {
-                raw.extend(ops(|c| {
+                content.ops(|c| {
                     c.set_line_cap(LineCapStyle::RoundCap);
                     c.set_line_join(LineJoinStyle::RoundJoin);
-                }));
+                });
             }
             for (j, &(p, _)) in subs[i].iter().enumerate() {
-                raw.extend(ops(|c| {
+                content.ops(|c| {
                     c.begin_marked_content_with_properties(Name(b"OC"))
                         .properties_named(Name(format!("oc{}", sub_ocg(i, j)).as_bytes()));
-                }));
+                });
                 let only = Some((parts, p));
                 if *layer == Layer::Centerlines {
-                    for (k, o) in centre_ops.iter().enumerate() {
-                        if parts.of_stroke.get(k) == Some(&(p as u32)) {
-                            raw.extend_from_slice(o);
+                    for (k, (st, ms)) in drawing.strokes.iter().zip(marks).enumerate() {
+                        if let Some(first) = ms.first() {
+                            if parts.of_stroke.get(k) == Some(&(p as u32)) {
+                                content.centre(st, first);
+                            }
                         }
                     }
                 } else {
                     fills(
-                        &mut raw, drawing, marks, &fill_ops, visible, only, colours, texture,
+                        &mut content,
+                        drawing,
+                        marks,
+                        plan.is_some(),
+                        visible,
+                        only,
+                        colours,
+                        texture,
                     );
                 }
-                raw.extend(ops(|c| {
+                content.ops(|c| {
                     c.end_marked_content();
-                }));
+                });
             }
-            raw.extend(ops(|c| {
+            content.ops(|c| {
                 if of_paths {
                     end_paths(c);
                 }
                 c.end_marked_content();
-            }));
+            });
             continue;
         }
         match layer {
             Layer::Paper => {
                 // The page in canvas units, as the SVG's paper layer.
                 let [x, y, w, h] = placement.page_in_canvas().map(|v| v as f32);
-                raw.extend(ops(|c| {
+                content.ops(|c| {
                     c.set_parameters(Name(AlphaName::new(255).as_bytes()));
                     colours.fill(c, style.paper);
                     c.rect(x, y, w, h);
                     c.fill_nonzero();
-                }));
+                });
                 if grain.is_some() {
                     let t = style.spec.texture.grain_scale as f32;
-                    raw.extend(ops(|c| {
+                    content.ops(|c| {
                         c.save_state();
                         c.set_parameters(Name(b"grain"));
                         let mut ty = (y / t).floor() * t;
@@ -336,44 +304,55 @@ pub fn write(
                             ty += t;
                         }
                         c.restore_state();
-                    }));
+                    });
                 }
             }
             Layer::Source if source.is_some() => {
                 let (w, h) = (drawing.width as f32, drawing.height as f32);
-                raw.extend(ops(|c| {
+                content.ops(|c| {
                     c.save_state();
                     c.transform([w, 0.0, 0.0, -h, 0.0, h]);
                     c.x_object(Name(b"src"));
                     c.restore_state();
-                }));
+                });
             }
             Layer::Lines | Layer::Hidden => {
                 let visible = *layer == Layer::Lines;
                 match plan {
-                    Some(plan) if visible => pens(&mut raw, plan, colours),
+                    Some(plan) if visible => pens(&mut content, plan, colours),
                     _ => fills(
-                        &mut raw, drawing, marks, &fill_ops, visible, None, colours, texture,
+                        &mut content,
+                        drawing,
+                        marks,
+                        false,
+                        visible,
+                        None,
+                        colours,
+                        texture,
                     ),
                 }
             }
             Layer::Centerlines => {
-                raw.extend(ops(|c| {
+                content.ops(|c| {
                     c.set_line_cap(LineCapStyle::RoundCap);
                     c.set_line_join(LineJoinStyle::RoundJoin);
-                }));
-                centre_ops.iter().for_each(|o| raw.extend_from_slice(o));
+                });
+                for (st, ms) in drawing.strokes.iter().zip(marks) {
+                    if let Some(first) = ms.first() {
+                        content.centre(st, first);
+                    }
+                }
             }
             _ => {}
         }
-        raw.extend(ops(|c| {
+        content.ops(|c| {
             if of_paths {
                 end_paths(c);
             }
             c.end_marked_content();
-        }));
+        });
     }
-    let streams = compress_chunks(&raw);
+    let streams = content.compress();
 
     let mut pdf = Pdf::new();
     let catalog_id = Ref::new(1);
@@ -518,47 +497,6 @@ pub fn write(
     Ok(pdf.finish())
 }
 
-/// Bytes of content per compressed stream.
-const CHUNK: usize = 1 << 18;
-
-/// The content stream cut at line ends into pieces of about [`CHUNK`] bytes,
-/// each compressed on its own (in parallel). A page's `/Contents` array is
-/// read as the pieces' concatenation, and pdf-writer ends every operator
-/// with a newline, so no operator is split.
-fn compress_chunks(raw: &[u8]) -> Vec<Vec<u8>> {
-    let mut pieces = Vec::new();
-    let mut start = 0;
-    while start < raw.len() {
-        let mut end = (start + CHUNK).min(raw.len());
-        while end < raw.len() && raw[end - 1] != b'\n' {
-            end += 1;
-        }
-        pieces.push(&raw[start..end]);
-        start = end;
-    }
-    if pieces.is_empty() {
-        pieces.push(raw);
-    }
-    pieces.par_iter().map(|p| zlib(p, 1)).collect()
-}
-
-/// `data` as a zlib stream (FlateDecode) at libdeflate's `level` (1–12).
-/// libdeflate, not a pure-Rust deflate: at level 1 it compresses these
-/// content streams twice as fast as miniz_oxide at its level 2, and 5 %
-/// smaller (BENCHMARKS.md, "CPU speed"). Its output depends only on the
-/// input, the level and the library version, not on the CPU.
-fn zlib(data: &[u8], level: i32) -> Vec<u8> {
-    let level = libdeflater::CompressionLvl::new(level)
-        .unwrap_or_else(|_| unreachable!("levels here are 1 to 12"));
-    let mut compressor = libdeflater::Compressor::new(level);
-    let mut out = vec![0; compressor.zlib_compress_bound(data.len())];
-    let n = compressor
-        .zlib_compress(data, &mut out)
-        .unwrap_or_else(|_| unreachable!("the buffer holds the bound"));
-    out.truncate(n);
-    out
-}
-
 /// The part groups of each layer in `layer_list`: (part, name) for every
 /// part with strokes in that layer; none without parts, and none for
 /// `lines` in plotter mode (the pens are its groups there).
@@ -590,14 +528,15 @@ fn sub_layers(
 }
 
 /// The filled outlines of the visible (or hidden) marks, kind by kind as in
-/// the SVG (of one part only, when `only` names one): `fill_ops` holds
-/// each mark's path and fill, and the colour and opacity changes between
-/// them are written here.
-fn fills(
-    out: &mut Vec<u8>,
+/// the SVG (of one part only, when `only` names one), with the colour and
+/// opacity changes between them. With `plotting`, visible strokes change
+/// the state but are not filled: the pens draw them.
+#[allow(clippy::too_many_arguments)]
+fn fills<'a>(
+    content: &mut PageContent<'a>,
     drawing: &Drawing,
-    marks: &[Vec<Mark>],
-    fill_ops: &[Vec<Vec<u8>>],
+    marks: &'a [Vec<Mark>],
+    plotting: bool,
     visible: bool,
     only: Option<(&PartLayers, usize)>,
     colours: Colours,
@@ -612,55 +551,43 @@ fn fills(
             if only.is_some_and(|(parts, p)| parts.of_stroke.get(k) != Some(&(p as u32))) {
                 continue;
             }
-            for (m, path) in marks[k].iter().zip(&fill_ops[k]) {
+            for m in &marks[k] {
                 let a = alpha_index(m.opacity * texture);
                 let colour_changed = last.map(|l| l.0) != Some(m.colour);
                 let alpha_changed = last.map(|l| l.1) != Some(a);
                 if colour_changed || alpha_changed {
-                    out.extend(ops(|c| {
+                    content.ops(|c| {
                         if colour_changed {
                             colours.fill(c, m.colour);
                         }
                         if alpha_changed {
                             c.set_parameters(Name(AlphaName::new(a).as_bytes()));
                         }
-                    }));
+                    });
                 }
                 last = Some((m.colour, a));
-                out.extend_from_slice(path);
+                if !(plotting && drawing.strokes[m.stroke].visible) {
+                    content.fill(m);
+                }
             }
         }
     }
 }
 
-/// The bytes of the operators that `write` adds to a fresh content stream,
-/// each on its own line (so that pieces concatenate into one stream).
-fn ops(write: impl FnOnce(&mut Content)) -> Vec<u8> {
-    let mut content = Content::with_capacity(256);
-    write(&mut content);
-    let mut bytes = content.finish().into_vec();
-    if !bytes.is_empty() {
-        bytes.push(b'\n');
-    }
-    bytes
-}
-
 /// The pen paths, stroked at each pen's width.
-fn pens(out: &mut Vec<u8>, plan: &Plan, colours: Colours) {
-    out.extend(ops(|c| {
+fn pens<'a>(content: &mut PageContent<'a>, plan: &'a Plan, colours: Colours) {
+    content.ops(|c| {
         c.set_line_cap(LineCapStyle::RoundCap);
         c.set_line_join(LineJoinStyle::RoundJoin);
         c.set_parameters(Name(AlphaName::new(255).as_bytes()));
-    }));
+    });
     for pen in &plan.pens {
-        out.extend(ops(|c| {
+        content.ops(|c| {
             colours.stroke(c, pen.colour);
             c.set_line_width(length(pen.width));
-        }));
-        let mut writer = PathWriter::new(out);
+        });
         for path in &pen.paths {
-            writer.path(&path.curve);
-            writer.paint(b"S");
+            content.stroke(&path.curve);
         }
     }
 }
