@@ -20,6 +20,7 @@ pub use settings::OutputSettings;
 
 use crate::style::Style;
 use crate::{Drawing, Error, PartLayers, Result};
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::Path;
 
@@ -197,6 +198,10 @@ pub fn encode_parts(
             png::render_marks(drawing, &options.style, &marks, plan.as_ref(), scale)?
         }
     };
+    // The marks hold a few vectors a stroke; freeing them on one thread
+    // after a parallel writer is a serial tail, so they are freed in
+    // parallel too.
+    marks.into_par_iter().for_each(drop);
     Ok((bytes, report))
 }
 

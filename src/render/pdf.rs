@@ -93,7 +93,7 @@ impl AlphaName {
 }
 
 /// Opens a layer of paths: saves the graphics state and scales user space
-/// to thousandths of a canvas pixel ([`UNITS_PER_PX`]); [`end_paths`]
+/// to hundredths of a canvas pixel ([`UNITS_PER_PX`]); [`end_paths`]
 /// restores it, so that the layers outside (paper, source) keep canvas
 /// pixels.
 fn begin_paths(content: &mut Content) {
@@ -354,7 +354,9 @@ pub fn write(
     }
     let streams = content.compress();
 
-    let mut pdf = Pdf::new();
+    // Room for the content streams and the objects around them, so that
+    // the buffer is not copied as it grows.
+    let mut pdf = Pdf::with_capacity(streams.iter().map(Vec::len).sum::<usize>() + (1 << 16));
     let catalog_id = Ref::new(1);
     let pages_id = Ref::new(2);
     let page_id = Ref::new(3);

@@ -11,13 +11,18 @@
 use kurbo::{BezPath, PathEl, Point};
 
 /// User-space units per canvas pixel inside the layers of paths (see
-/// `pdf::begin_paths`): there a coordinate is a whole number of thousandths
-/// of a pixel, the precision the SVG writes. A whole number is written with
-/// no decimal point, so the content stream is a seventh shorter than with
-/// decimals and is written and compressed faster.
-pub(super) const UNITS_PER_PX: f64 = 1000.0;
+/// `pdf::begin_paths`): there a coordinate is a whole number of hundredths
+/// of a pixel. A whole number is written with no decimal point, so the
+/// content stream is shorter than with decimals and is written and
+/// compressed faster. Hundredths, not the SVG's thousandths: every stroke
+/// was fitted on a pixel grid and is good to a tenth of a pixel at best,
+/// a hundredth is ten times finer than that (2 µm for a 1024 px drawing on
+/// an A4 page), and each number is a digit shorter, so the stream is 13 %
+/// smaller and deflates 13 % faster (BENCHMARKS.md, "Seventh pass"). The
+/// SVG, which is read back, keeps its thousandths.
+pub(super) const UNITS_PER_PX: f64 = 100.0;
 
-/// A canvas coordinate in whole thousandths of a pixel, kept within
+/// A canvas coordinate in whole hundredths of a pixel, kept within
 /// ±2·10⁹ so that it stays an integer operand (PDF's integer limit is
 /// ±2³¹) even for a wild curve. It passes through `f32`, as pdf-writer's
 /// operands do, so that a path written here and one written by pdf-writer
@@ -161,20 +166,20 @@ mod tests {
     #[test]
     fn the_bytes_are_pdf_writers() {
         let mut path = BezPath::new();
-        path.move_to((0.0, -0.0004));
+        path.move_to((0.0, -0.004));
         path.line_to((512.3456, -3.0));
         path.quad_to((3.0, 6.0), (6.0, 0.0));
         path.curve_to((1e12, -1e12), (16_777.216_1, -0.5), (2.0e6 + 0.3, 7.0));
         path.close_path();
-        path.move_to((-1.0005, 1.0005));
-        path.line_to((0.0015, 9.9995));
+        path.move_to((-1.005, 1.005));
+        path.line_to((0.015, 9.995));
         path.close_path();
         let ours = by_path_writer(&path);
         assert_eq!(
             String::from_utf8(ours.clone()).unwrap(),
             String::from_utf8(by_pdf_writer(&path)).unwrap()
         );
-        assert!(ours.starts_with(b"0 0 m\n512346 -3000 l\n"));
+        assert!(ours.starts_with(b"0 0 m\n51235 -300 l\n"));
     }
 
     #[test]
@@ -185,13 +190,14 @@ mod tests {
         let text = String::from_utf8(by_path_writer(&path)).unwrap();
         // The cubic of a quadratic has its controls 2/3 of the way to the
         // quadratic's control from each end.
-        assert!(text.contains("2000 4000 4000 4000 6000 0 c\n"), "{text}");
+        assert!(text.contains("200 400 400 400 600 0 c\n"), "{text}");
     }
 
     #[test]
-    fn coordinates_are_whole_thousandths_of_a_pixel() {
-        assert_eq!(coord(1.23456), 1235.0);
-        assert_eq!(coord(-0.0004), 0.0);
+    fn coordinates_are_whole_hundredths_of_a_pixel() {
+        assert_eq!(coord(1.23456), 123.0);
+        assert_eq!(coord(-0.004), 0.0);
+        assert_eq!(coord(2.005_000_1), 201.0);
         assert_eq!(coord(1e12), 2e9);
     }
 }

@@ -7,6 +7,7 @@ use super::spec::{KindSpec, OpacityDriver, Unit, WidthDriver};
 use super::{Brush, Style};
 use crate::{Drawing, Stroke};
 use kurbo::BezPath;
+use rayon::prelude::*;
 
 /// One pass of one styled stroke.
 #[derive(Clone, Debug, PartialEq)]
@@ -93,8 +94,10 @@ pub fn resolve(drawing: &Drawing, style: &Style, px_per_mm: f64) -> Vec<Vec<Mark
         Unit::Px => 1.0,
         Unit::Mm => px_per_mm,
     };
+    // Stroke by stroke in parallel: a stroke's marks depend on it, the
+    // ranges above and its own seed only, and collect keeps stroke order.
     strokes
-        .iter()
+        .par_iter()
         .enumerate()
         .map(|(k, st)| {
             if omitted(style, st) {
