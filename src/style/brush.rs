@@ -71,7 +71,9 @@ impl Centre {
     fn locate(&self, t: f64) -> (usize, f64) {
         let n = self.cubics.len();
         let x = (t.clamp(0.0, 1.0) * n as f64).min(n as f64 - 1e-12);
-        let k = x.floor() as usize;
+        // x ≥ 0, so the cast's truncation is the floor (without the
+        // library call `floor` is on baseline x86-64).
+        let k = x as usize;
         (k.min(n - 1), x - k as f64)
     }
 
@@ -349,7 +351,9 @@ pub fn profile_at(profile: &[f32], t: f64) -> f64 {
         1 => f64::from(profile[0]),
         n => {
             let x = t.clamp(0.0, 1.0) * (n - 1) as f64;
-            let k = (x.floor() as usize).min(n - 2);
+            // x ≥ 0 (or NaN, which casts to 0 either way): truncation is
+            // the floor, without a library call.
+            let k = (x as usize).min(n - 2);
             let a = x - k as f64;
             f64::from(profile[k]) * (1.0 - a) + f64::from(profile[k + 1]) * a
         }
