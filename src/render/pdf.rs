@@ -455,6 +455,9 @@ pub fn write(
         } else {
             rgb.clone()
         };
+        // One stream, so one core. Deflated beside the content's chunks it
+        // took 5 % off a 2048² PDF but raised a 512² PDF's peak memory by
+        // 0.8 MB (BENCHMARKS.md, "Seventh pass"), so it waits for them.
         let data = zlib(&pixels, 1);
         let mut img = pdf.image_xobject(image_id, &data);
         img.filter(Filter::FlateDecode);
