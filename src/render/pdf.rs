@@ -26,7 +26,8 @@ const PT_PER_MM: f64 = 72.0 / MM_PER_INCH;
 /// How fill colours are written.
 #[derive(Clone, Copy)]
 pub(super) struct Colours {
-    cmyk: bool,
+    /// CMYK fills and strokes (greys as K only), else RGB.
+    pub(super) cmyk: bool,
 }
 
 impl Colours {

@@ -177,3 +177,90 @@ pub(super) fn zlib(data: &[u8], level: i32) -> Vec<u8> {
     out.truncate(n);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inflate(stream: &[u8]) -> Vec<u8> {
+        let mut d = libdeflater::Decompressor::new();
+        let mut out = vec![0; 1 << 24];
+        let n = d.zlib_decompress(stream, &mut out).expect("a zlib stream");
+        out.truncate(n);
+        out
+    }
+
+    /// A page of the paths stroked, each after a line-width change.
+    fn page(paths: &[BezPath]) -> PageContent<'_> {
+        let mut content = PageContent::new(Colours { cmyk: false });
+        for (i, p) in paths.iter().enumerate() {
+            content.ops(|c| {
+                c.set_line_width(i as f32);
+            });
+            content.stroke(p);
+        }
+        content
+    }
+
+    fn lines(n: usize) -> Vec<BezPath> {
+        (0..n)
+            .map(|i| {
+                let mut p = BezPath::new();
+                p.move_to((i as f64 * 0.37, 3.0));
+                for k in 0..8 {
+                    p.curve_to((k as f64, 1.0), (2.0, k as f64 * 1.5), (i as f64, 7.25));
+                }
+                p
+            })
+            .collect()
+    }
+
+    #[test]
+    fn no_content_is_one_empty_stream() {
+        let streams = PageContent::new(Colours { cmyk: false }).compress();
+        assert_eq!(streams.len(), 1);
+        assert!(inflate(&streams[0]).is_empty());
+    }
+
+    #[test]
+    fn chunks_inflate_to_the_runs_in_order_and_end_at_line_ends() {
+        let paths = lines(4000);
+        let content = page(&paths);
+        let streams = content.compress();
+        assert!(streams.len() > 2, "{} streams", streams.len());
+        let mut whole = Vec::new();
+        for s in &streams {
+            let text = inflate(s);
+            assert_eq!(text.last(), Some(&b'\n'), "a chunk ends inside an operator");
+            whole.extend(text);
+        }
+        let mut expected = Vec::new();
+        for run in &content.runs {
+            run.write(&mut expected, content.colours);
+        }
+        assert_eq!(whole, expected);
+        let text = String::from_utf8(whole).unwrap();
+        assert!(
+            text.starts_with("0 w\n0 300 m\n0 100 200 0 0 725 c\n"),
+            "{}",
+            &text[..60]
+        );
+        assert!(text.contains("S\n1 w\n37 300 m\n"));
+        assert_eq!(text.matches(" w\n").count(), 4000);
+        assert_eq!(text.matches("S\n").count(), 4000);
+    }
+
+    #[test]
+    fn the_streams_do_not_depend_on_the_thread_count() {
+        let paths = lines(3000);
+        let content = page(&paths);
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| content.compress())
+        };
+        assert_eq!(on(1), on(3));
+    }
+}
