@@ -83,9 +83,10 @@ pub fn orient(nv: usize, triangles: &mut [[u32; 3]]) -> usize {
 }
 
 /// (triangle, triangle, runs the edge the same way) for every edge exactly
-/// two triangles share, in runs of consecutive buckets. Half-edges are bucketed by their smaller vertex (a
-/// counting sort, [`half_edges_by_min_vertex`]) and each bucket grouped by
-/// the larger, as in [`super::halfedge`].
+/// two triangles share, in runs of consecutive buckets. Half-edges are
+/// bucketed by their smaller vertex (a counting sort,
+/// [`half_edges_by_min_vertex`]) and each bucket grouped by the larger, as
+/// in [`super::halfedge`].
 fn links(nv: usize, triangles: &[[u32; 3]]) -> Vec<Vec<(u32, u32, bool)>> {
     let ends = |h: usize| half_edge_ends(triangles, h);
     let (start, bucket) = half_edges_by_min_vertex(nv, triangles);

@@ -246,19 +246,12 @@ pub fn write(
                 });
                 let only = Some((parts, p));
                 if *layer == Layer::Centerlines {
-                    for (k, (st, ms)) in drawing.strokes.iter().zip(marks).enumerate() {
-                        if let Some(first) = ms.first() {
-                            if parts.of_stroke.get(k) == Some(&(p as u32)) {
-                                content.centre(st, first);
-                            }
-                        }
-                    }
+                    centres(&mut content, drawing, marks, only);
                 } else {
                     fills(
                         &mut content,
                         drawing,
                         marks,
-                        plan.is_some(),
                         visible,
                         only,
                         colours,
@@ -325,7 +318,6 @@ pub fn write(
                         &mut content,
                         drawing,
                         marks,
-                        false,
                         visible,
                         None,
                         colours,
@@ -338,11 +330,7 @@ pub fn write(
                     c.set_line_cap(LineCapStyle::RoundCap);
                     c.set_line_join(LineJoinStyle::RoundJoin);
                 });
-                for (st, ms) in drawing.strokes.iter().zip(marks) {
-                    if let Some(first) = ms.first() {
-                        content.centre(st, first);
-                    }
-                }
+                centres(&mut content, drawing, marks, None);
             }
             _ => {}
         }
@@ -535,14 +523,12 @@ fn sub_layers(
 
 /// The filled outlines of the visible (or hidden) marks, kind by kind as in
 /// the SVG (of one part only, when `only` names one), with the colour and
-/// opacity changes between them. With `plotting`, visible strokes change
-/// the state but are not filled: the pens draw them.
-#[allow(clippy::too_many_arguments)]
+/// opacity changes between them. (With a pen plan the visible strokes are
+/// the pens' and never come here: `sub_layers` gives `lines` no parts.)
 fn fills<'a>(
     content: &mut PageContent<'a>,
     drawing: &Drawing,
     marks: &'a [Vec<Mark>],
-    plotting: bool,
     visible: bool,
     only: Option<(&PartLayers, usize)>,
     colours: Colours,
@@ -572,10 +558,26 @@ fn fills<'a>(
                     });
                 }
                 last = Some((m.colour, a));
-                if !(plotting && drawing.strokes[m.stroke].visible) {
-                    content.fill(m);
-                }
+                content.fill(m);
             }
+        }
+    }
+}
+
+/// The centre line of every drawn stroke (of one part only, when `only`
+/// names one), each in its first mark's opacity, colour and width.
+fn centres<'a>(
+    content: &mut PageContent<'a>,
+    drawing: &'a Drawing,
+    marks: &'a [Vec<Mark>],
+    only: Option<(&PartLayers, usize)>,
+) {
+    for (k, (st, ms)) in drawing.strokes.iter().zip(marks).enumerate() {
+        if only.is_some_and(|(parts, p)| parts.of_stroke.get(k) != Some(&(p as u32))) {
+            continue;
+        }
+        if let Some(first) = ms.first() {
+            content.centre(st, first);
         }
     }
 }

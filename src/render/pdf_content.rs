@@ -90,16 +90,13 @@ impl<'a> PageContent<'a> {
     }
 
     /// Appends the operators that `write` adds to a fresh content stream.
+    /// Consecutive operators share one run.
     pub(super) fn ops(&mut self, write: impl FnOnce(&mut Content)) {
-        self.bytes(&ops(write));
-    }
-
-    /// Appends bytes already written (whole operators, each line ended).
-    pub(super) fn bytes(&mut self, bytes: &[u8]) {
+        let bytes = ops(write);
         if let Some(Run::Bytes(last)) = self.runs.last_mut() {
-            last.extend_from_slice(bytes);
+            last.extend_from_slice(&bytes);
         } else {
-            self.runs.push(Run::Bytes(bytes.to_vec()));
+            self.runs.push(Run::Bytes(bytes));
         }
     }
 

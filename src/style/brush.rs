@@ -265,19 +265,17 @@ fn push_side_reversed(
     let Some(last) = pieces.last() else {
         return Point::ZERO;
     };
-    begin(out, offset(last, side)[3]);
-    let mut first = Point::ZERO;
+    // Each piece's offset once: the one before gives this cubic's start.
+    let mut this = offset(last, side);
+    begin(out, this[3]);
     for i in (0..pieces.len()).rev() {
-        let [p0, p1, p2, _] = offset(&pieces[i], side);
-        let start = if i > 0 {
-            offset(&pieces[i - 1], side)[3]
-        } else {
-            first = p0;
-            p0
-        };
-        out.curve_to(p2, p1, start);
+        let before = (i > 0).then(|| offset(&pieces[i - 1], side));
+        out.curve_to(this[2], this[1], before.map_or(this[0], |b| b[3]));
+        if let Some(b) = before {
+            this = b;
+        }
     }
-    first
+    this[0]
 }
 
 /// The filled outline of a stroke: `curve` with full width `width` scaled by
