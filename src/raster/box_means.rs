@@ -51,6 +51,29 @@ impl BoxMeans {
         }
     }
 
+    /// [`BoxMeans::of_values`], the table made in the memory of `spare`
+    /// (a table given back by [`BoxMeans::into_table`]): one image-sized
+    /// table made after another in fresh memory faults every page of it
+    /// in again.
+    pub fn of_values_in(
+        spare: Vec<f64>,
+        width: usize,
+        height: usize,
+        value: impl Fn(usize) -> f32,
+    ) -> BoxMeans {
+        BoxMeans {
+            width,
+            height,
+            stride: table_stride(width),
+            tables: vec![table_in(spare, width, height, value)],
+        }
+    }
+
+    /// The memory of the first table, for [`BoxMeans::of_values_in`].
+    pub fn into_table(self) -> Vec<f64> {
+        self.tables.into_iter().next().unwrap_or_default()
+    }
+
     /// Writes into `out` the mean of each plane over the square of
     /// half-size `half` around the pixel (x, y), clipped to the image;
     /// false (and `out` untouched) when nothing of the square is inside.
@@ -78,8 +101,19 @@ impl BoxMeans {
 /// [`table_stride`] apart, is the sum over the pixels left of x and above
 /// y, in f64.
 fn table(width: usize, height: usize, value: impl Fn(usize) -> f32) -> Vec<f64> {
+    table_in(Vec::new(), width, height, value)
+}
+
+/// [`table`], made in the memory of `table`.
+fn table_in(
+    mut table: Vec<f64>,
+    width: usize,
+    height: usize,
+    value: impl Fn(usize) -> f32,
+) -> Vec<f64> {
     let stride = table_stride(width);
-    let mut table = vec![0.0f64; stride * (height + 1)];
+    table.clear();
+    table.resize(stride * (height + 1), 0.0);
     for y in 0..height {
         let mut row = 0.0f64;
         for x in 0..width {
@@ -149,5 +183,9 @@ mod tests {
         let made = BoxMeans::new(&[&plane], 7, 5);
         let given = BoxMeans::of_values(7, 5, |i| plane[i]);
         assert_eq!(made.tables, given.tables);
+        // In the memory of another table, larger and of other values.
+        let other = BoxMeans::of_values(9, 6, |i| i as f32).into_table();
+        let reused = BoxMeans::of_values_in(other, 7, 5, |i| plane[i]);
+        assert_eq!(made.tables, reused.tables);
     }
 }

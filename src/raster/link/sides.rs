@@ -53,8 +53,8 @@ struct Squares {
 /// `planes` are the image's colour planes (CIELAB / 100, or luminance);
 /// where `guided` (the guidance weight w_i of eq. (12)) is positive the
 /// factor is the cap, so that a line the user asked for is never judged
-/// texture. The planes' summed-area tables are made one at a time, so that
-/// only one exists at once (8 bytes a pixel).
+/// texture. The planes' summed-area tables are made one at a time, in the
+/// same memory, so that only one exists at once (8 bytes a pixel).
 pub fn side_factors(
     ridges: &Ridges,
     planes: &[&[f32]],
@@ -91,8 +91,9 @@ pub fn side_factors(
     // The squares' half-size in whole pixels (the nearest to r).
     let half = r.round() as isize;
     let mut squares = vec![Some(Squares::default()); measured.len()];
+    let mut table = Vec::new();
     for plane in planes {
-        let means = BoxMeans::new(&[plane], w, h);
+        let means = BoxMeans::of_values_in(table, w, h, |i| plane[i]);
         squares
             .par_iter_mut()
             .zip(&measured)
@@ -115,7 +116,10 @@ pub fn side_factors(
                 s.line_a += (c - a) * (c - a);
                 s.line_b += (c - b) * (c - b);
             });
+        table = means.into_table();
     }
+    // Freed before the factors are made, which may take its memory.
+    drop(table);
     let mut factors: Vec<f32> = (0..w * h)
         .into_par_iter()
         .map(|i| {
