@@ -7,6 +7,7 @@
 //! [`extract`]) → [`strokes`]. The
 //! stages are the functions of [`stages`]; [`crate::pipeline`] runs them.
 
+pub mod bit_plane;
 pub mod box_means;
 pub mod cluster;
 pub mod colour;

@@ -23,6 +23,7 @@
 //! Seeds are taken in order of falling L (ties by pixel index) and the
 //! tracing is sequential, so the chains are the same on every run.
 
+use super::super::bit_plane::BitPlane;
 use super::super::cluster::{line_pixels, neighbour_steps};
 use super::super::cost::link_cost;
 use super::super::gradient::norm;
@@ -84,18 +85,20 @@ pub fn trace_chains(ridges: &Ridges, likelihood: &[f32], params: &TraceParams) -
     let mut tracer = Tracer {
         ridges,
         likelihood,
+        unclaimed: BitPlane::from_fn(n, |i| open[i] > f32::NEG_INFINITY),
         open,
-        claimed: vec![false; n],
+        claimed: BitPlane::new(n),
+        strengths: Vec::new(),
         params: *params,
         gap_offsets: GapOffsets::new(params.bridge),
     };
     let mut chains = Vec::new();
     for seed in seeds {
-        let seed = seed_pixel(seed);
-        if tracer.claimed[seed] {
+        let (pixel, strength) = (seed_pixel(seed), seed_strength(seed));
+        if tracer.claimed.get(pixel) {
             continue;
         }
-        chains.push(tracer.trace_from(seed));
+        chains.push(tracer.trace_from(pixel, strength));
     }
     join_ends(chains, ridges, params.bridge)
 }
@@ -124,6 +127,12 @@ fn seed_order(open: &[f32]) -> Vec<u64> {
 /// The pixel index of a seed of [`seed_order`].
 fn seed_pixel(seed: u64) -> usize {
     (seed & u64::from(u32::MAX)) as usize
+}
+
+/// The L of a seed of [`seed_order`], from its key: the seed's pixel is
+/// not read again (a cache miss a chain, seeds being in no order of place).
+fn seed_strength(seed: u64) -> f32 {
+    from_total_order_key(!((seed >> 32) as u32))
 }
 
 /// `items`, stably sorted by `key`: four passes of a least-significant-
@@ -165,15 +174,33 @@ fn total_order_key(v: f32) -> u32 {
     }
 }
 
+/// The float whose [`total_order_key`] is `key`.
+fn from_total_order_key(key: u32) -> f32 {
+    f32::from_bits(if key >> 31 == 1 {
+        key & !(1 << 31)
+    } else {
+        !key
+    })
+}
+
 /// The tracing state: which pixels chains have claimed. (Which chain
-/// claimed a pixel is never asked, so one flag a pixel is kept.)
+/// claimed a pixel is never asked, so one flag a pixel is kept.) The
+/// tracing reads these at random (seeds go by strength, not by place), so
+/// its flags are bits: most pixels a step or a gap search looks at are not
+/// usable, and their bit, in the cache, says so without a read of `open`.
 struct Tracer<'a> {
     ridges: &'a Ridges,
     likelihood: &'a [f32],
-    claimed: Vec<bool>,
+    claimed: BitPlane,
     /// L where a pixel is usable and unclaimed, else −∞: [`Tracer::free`]
     /// in one read.
     open: Vec<f32>,
+    /// Where `open` is above −∞.
+    unclaimed: BitPlane,
+    /// The L of each pixel of the path being extended, in its order (the
+    /// chain's strength is the mean L of its last pixels: kept beside the
+    /// path, it is not read again from the image-sized plane each step).
+    strengths: Vec<f32>,
     params: TraceParams,
     /// [`GapOffsets`] of the bridge radius.
     gap_offsets: GapOffsets,
@@ -297,39 +324,44 @@ impl Tracer<'_> {
     /// two rows of pixels both are ridge pixels, and the second row would
     /// otherwise be traced as a parallel double of the line.
     fn claim(&mut self, q: usize) {
-        self.claimed[q] = true;
-        self.open[q] = f32::NEG_INFINITY;
+        self.take(q);
         let nq = self.ridges.normal[q];
         for (r, s) in neighbour_steps(q, self.ridges.width, self.ridges.height) {
             // Not usable, or already claimed.
-            if self.open[r] == f32::NEG_INFINITY {
+            if !self.unclaimed.get(r) {
                 continue;
             }
             let across = (s[0] * nq[0] + s[1] * nq[1]).abs() / step_length(s);
             let nr = self.ridges.normal[r];
             if across > 0.9 && (nq[0] * nr[0] + nq[1] * nr[1]).abs() >= LIKE_NORMALS {
-                self.claimed[r] = true;
-                self.open[r] = f32::NEG_INFINITY;
+                self.take(r);
             }
         }
     }
 
-    fn trace_from(&mut self, seed: usize) -> Chain {
+    /// Marks pixel `q` claimed (and so no longer free).
+    fn take(&mut self, q: usize) {
+        self.claimed.set(q);
+        self.open[q] = f32::NEG_INFINITY;
+        self.unclaimed.clear(q);
+    }
+
+    /// The chain grown from pixel `seed`, whose L is `strength`.
+    fn trace_from(&mut self, seed: usize, strength: f32) -> Chain {
         self.claim(seed);
         let n = self.ridges.normal[seed];
         let tangent = [-n[1], n[0]];
-        let mut forward = vec![seed];
-        if let End::Loop = self.extend(&mut forward, tangent) {
+        let (mut forward, end) = self.extend(seed, strength, tangent);
+        if let End::Loop = end {
             return Chain {
                 pixels: forward,
                 closed: true,
             };
         }
-        let mut backward = vec![seed];
-        self.extend(&mut backward, [-tangent[0], -tangent[1]]);
+        let (mut backward, _) = self.extend(seed, strength, [-tangent[0], -tangent[1]]);
         backward.reverse();
         backward.pop();
-        backward.extend(forward);
+        backward.append(&mut forward);
         Chain {
             pixels: backward,
             closed: false,
@@ -341,9 +373,14 @@ impl Tracer<'_> {
         [(i % w) as f32, (i / w) as f32]
     }
 
-    /// Whether pixel `i` may join a chain stopping below `stop`.
-    fn free(&self, i: usize, stop: f32) -> bool {
-        self.open[i] >= stop
+    /// Whether pixel `i` may join a chain stopping below `stop` (a finite
+    /// `stop`: L is finite), and if so its L.
+    fn free(&self, i: usize, stop: f32) -> Option<f32> {
+        if !self.unclaimed.get(i) {
+            return None;
+        }
+        let l = self.open[i];
+        (l >= stop).then_some(l)
     }
 
     /// The chain's direction at its end: the tangent of its recent normal,
@@ -377,46 +414,55 @@ impl Tracer<'_> {
         }
     }
 
-    /// Grows `path` from its last pixel along `initial` until it ends.
-    fn extend(&mut self, path: &mut Vec<usize>, initial: [f32; 2]) -> End {
-        loop {
-            let recent = &path[path.len().saturating_sub(RECENT)..];
-            let mean =
-                recent.iter().map(|&i| self.likelihood[i]).sum::<f32>() / recent.len() as f32;
+    /// The path grown from pixel `seed` (whose L is `strength`) along
+    /// `initial` until it ends, and how it ended.
+    fn extend(&mut self, seed: usize, strength: f32, initial: [f32; 2]) -> (Vec<usize>, End) {
+        let mut path = vec![seed];
+        let mut strengths = std::mem::take(&mut self.strengths);
+        strengths.clear();
+        strengths.push(strength);
+        let end = loop {
+            let recent = &strengths[strengths.len().saturating_sub(RECENT)..];
+            let mean = recent.iter().sum::<f32>() / recent.len() as f32;
             let stop = self.params.continuation * mean;
-            let d = self.direction(path, initial);
+            let d = self.direction(&path, initial);
             let p = *path.last().expect("a chain has a pixel");
-            if let Some(q) = self.best_step(p, d, stop) {
+            if let Some((q, l)) = self.best_step(p, d, stop) {
                 self.claim(q);
                 path.push(q);
+                strengths.push(l);
                 continue;
             }
             if path.len() > 2 * DIRECTION_SPAN && self.reaches_start(p, path[0], d) {
-                return End::Loop;
+                break End::Loop;
             }
-            if let Some(q) = self.bridge(p, self.recent_normal(path), d, stop) {
+            if let Some(q) = self.bridge(p, self.recent_normal(&path), d, stop) {
                 for q in line_pixels(p, q, self.ridges.width).into_iter().skip(1) {
-                    if !self.claimed[q] {
+                    if !self.claimed.get(q) {
                         self.claim(q);
                     }
                     path.push(q);
+                    strengths.push(self.likelihood[q]);
                 }
                 continue;
             }
-            return End::Open;
-        }
+            break End::Open;
+        };
+        self.strengths = strengths;
+        (path, end)
     }
 
-    /// The free neighbour of `p` that continues direction `d` most cheaply.
-    fn best_step(&self, p: usize, d: [f32; 2], stop: f32) -> Option<usize> {
+    /// The free neighbour of `p` that continues direction `d` most cheaply,
+    /// with its L.
+    fn best_step(&self, p: usize, d: [f32; 2], stop: f32) -> Option<(usize, f32)> {
         let (w, h) = (self.ridges.width, self.ridges.height);
         let np = self.ridges.normal[p];
         let pp = self.pos(p);
-        let mut best: Option<(f32, usize)> = None;
+        let mut best: Option<(f32, usize, f32)> = None;
         for (q, s) in neighbour_steps(p, w, h) {
-            if !self.free(q, stop) {
+            let Some(l) = self.free(q, stop) else {
                 continue;
-            }
+            };
             // Exact: pixel coordinates are whole numbers far below 2²⁴.
             let pq = [pp[0] + s[0], pp[1] + s[1]];
             let len = step_length(s);
@@ -428,11 +474,11 @@ impl Tracer<'_> {
             // eq. (5), plus a turn term so that of two equally cheap steps
             // the straighter one wins.
             let cost = link_cost(pp, np, pq, nq) + (1.0 - along);
-            if best.is_none_or(|(c, _)| cost < c) {
-                best = Some((cost, q));
+            if best.is_none_or(|(c, _, _)| cost < c) {
+                best = Some((cost, q, l));
             }
         }
-        best.map(|(_, q)| q)
+        best.map(|(_, q, l)| (q, l))
     }
 
     /// Whether the chain's first pixel lies within two pixels ahead of `p`.
@@ -492,7 +538,7 @@ impl Tracer<'_> {
                 continue;
             }
             let q = (y * w + x) as usize;
-            if !self.free(q, stop) {
+            if self.free(q, stop).is_none() {
                 continue;
             }
             let nq = self.ridges.normal[q];
@@ -537,6 +583,23 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_seed_gives_back_its_pixel_and_strength() {
+        for v in [0.0f32, 1e-40, 0.25, 0.7, 1.0, f32::MAX, -0.5, -0.0] {
+            assert_eq!(
+                from_total_order_key(total_order_key(v)).to_bits(),
+                v.to_bits()
+            );
+        }
+        let open = [0.5, 0.9, f32::NEG_INFINITY, 0.125];
+        let seeds = seed_order(&open);
+        let back: Vec<(usize, f32)> = seeds
+            .iter()
+            .map(|&s| (seed_pixel(s), seed_strength(s)))
+            .collect();
+        assert_eq!(back, vec![(1, 0.9), (0, 0.5), (3, 0.125)]);
     }
 
     #[test]
