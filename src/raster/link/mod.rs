@@ -141,8 +141,10 @@ pub fn link_with<'a>(
     let salience_of = |p: &PixelPath| salience::salience(&p.pixels, likelihood, &surround, sides);
     match traced {
         Traced::Chains(chains) => {
-            let (paths, salience) = chains
-                .into_iter()
+            // Each chain's salience on its own (in parallel, in order), then
+            // the cut.
+            let measured: Vec<(PixelPath, f32)> = chains
+                .into_par_iter()
                 .map(|c| {
                     let p = PixelPath {
                         pixels: c.pixels,
@@ -151,6 +153,9 @@ pub fn link_with<'a>(
                     let s = salience_of(&p);
                     (p, s)
                 })
+                .collect();
+            let (paths, salience) = measured
+                .into_iter()
                 .filter(|(_, s)| *s >= params.high)
                 .unzip();
             Linked {
@@ -161,7 +166,7 @@ pub fn link_with<'a>(
         }
         Traced::Clusters(clusters) => {
             let paths = paper_paths(&clusters, ridges);
-            let salience = paths.iter().map(salience_of).collect();
+            let salience = paths.par_iter().map(salience_of).collect();
             Linked {
                 clusters,
                 paths,
