@@ -7,6 +7,7 @@ use super::super::cluster::line_pixels;
 use super::super::cost::link_cost;
 use super::super::ridge::Ridges;
 use super::Chain;
+use rayon::prelude::*;
 
 /// Least |n_i·n_j| of two chain ends that may join (30°).
 const LIKE_NORMALS: f32 = 0.866;
@@ -68,20 +69,20 @@ pub fn join_ends(chains: Vec<Chain>, ridges: &Ridges, radius: f32) -> Vec<Chain>
     }
     // Candidate joins, by cost; the grid of ends keeps the search local.
     let grid = EndGrid::new(&ends, radius.max(1.0), ridges.width, ridges.height);
-    let mut joins: Vec<(f32, usize, usize)> = Vec::new();
-    for (a, ea) in ends.iter().enumerate() {
-        for b in grid.near(ea.pos) {
-            if b <= a {
-                continue;
-            }
-            if let Some(cost) = join_cost(ea, &ends[b], radius) {
-                joins.push((cost, a, b));
-            }
-        }
-    }
+    // Each end's candidates on their own, in parallel.
+    let mut joins: Vec<(f32, usize, usize)> = ends
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(a, ea)| {
+            let ends = &ends;
+            grid.near(ea.pos)
+                .filter(move |&b| b > a)
+                .filter_map(move |b| join_cost(ea, &ends[b], radius).map(|cost| (cost, a, b)))
+        })
+        .collect();
     // (a, b) is unique, so this order is total: the order the candidates
-    // were found in does not matter.
-    joins.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    // were found in does not matter, nor does the sort's stability.
+    joins.par_sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
 
     // Apply them: each chain becomes a sequence of parts; union by list.
     let mut used = vec![false; ends.len()];
