@@ -193,7 +193,7 @@ fn compute_band(setup: &BandSetup, band: usize) -> Band {
     let by1 = (by0 + BAND_ROWS).min(h);
     let y0 = by0 as i32 - margin;
     let rows = (by1 - by0) as i32 + 2 * margin;
-    let mut acc = vec![0.0f32; rows as usize * stride];
+    let mut acc = zeroed_by_writing(rows as usize * stride);
     let mut e_small = vec![NO_LINE_ERROR; (by1 - by0) * w];
     let mut e_large = vec![NO_LINE_ERROR; (by1 - by0) * w];
     let mut scratch = BlockScratch::default();
@@ -298,6 +298,9 @@ pub fn assemble_on(isa: Isa, results: &[Band], w: usize, h: usize) -> Fields {
                 isa,
                 #[inline(always)]
                 || {
+                    // Zeros written before the sums read them (see
+                    // zeroed_by_writing).
+                    l.fill(0.0);
                     for (r, dst) in l.chunks_exact_mut(w).enumerate() {
                         let y = (k * BAND_ROWS + r) as i32;
                         for band in results {
@@ -331,6 +334,19 @@ pub fn assemble_on(isa: Isa, results: &[Band], w: usize, h: usize) -> Fields {
         error_small,
         error_large,
     }
+}
+
+/// `len` zeros written one by one into fresh memory (not `vec![0.0; len]`,
+/// whose untouched pages read as the shared zero page): a sum added into
+/// such a page reads it first, which maps the zero page, and then writes
+/// it, which copies it and flushes the other cores' address translations
+/// by interrupt. Written first, each page costs one fault and no
+/// interrupt (at 2048², 4,000 interrupts fewer). The zero is opaque so
+/// that the compiler cannot make the writes a zeroed allocation again.
+fn zeroed_by_writing(len: usize) -> Vec<f32> {
+    let mut values = Vec::with_capacity(len);
+    values.resize(len, std::hint::black_box(0.0));
+    values
 }
 
 /// Maps `values` onto [0, 1] by their actual minimum and maximum (§8); a
