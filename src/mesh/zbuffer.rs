@@ -29,6 +29,10 @@ const EPS: f32 = 1e-5;
 /// Output rows per parallel band.
 const BAND_ROWS: usize = 16;
 
+/// Samples of the kept buffer written or skipped together: a 4 kB page of
+/// keys.
+const KEY_STRETCH: usize = 1024;
+
 /// Nearest depth per sample.
 #[derive(Clone, Debug)]
 pub struct DepthBuffer {
@@ -134,8 +138,15 @@ impl DepthBuffer {
                     let p = triangles[t as usize].map(|i| verts[i as usize]);
                     raster_triangle(&p, s, w, y0, y1, ortho, t, scratch);
                 }
-                for (o, &k) in out.iter_mut().zip(scratch.iter()) {
-                    *o = (k >> 32) as u32;
+                // Only stretches that hold a triangle are written: the
+                // buffer starts zeroed (empty) and its untouched pages cost
+                // nothing, where the background is most of the canvas.
+                for (o, k) in out.chunks_mut(KEY_STRETCH).zip(scratch.chunks(KEY_STRETCH)) {
+                    if k.iter().any(|&k| k != 0) {
+                        for (o, &k) in o.iter_mut().zip(k) {
+                            *o = (k >> 32) as u32;
+                        }
+                    }
                 }
                 match sc {
                     1 => downsample::<1>(scratch, w, img, width as usize, &shade),
@@ -333,6 +344,54 @@ mod tests {
         assert!((near as i32 - 8).abs() < 4, "{near}");
         assert!(zb.visible(1.0, 1.0, 1.9) && !zb.visible(1.0, 1.0, 2.1));
         assert!(zb.visible(7.5, 7.5, 100.0));
+    }
+
+    #[test]
+    fn every_covered_sample_is_kept_where_most_of_the_canvas_is_empty() {
+        // A wide canvas (many stretches of keys a band) with two small
+        // triangles far apart in one band: what they cover is kept, the
+        // background between them stays empty.
+        let verts = vec![
+            [3.0, 2.0, 4.0],
+            [40.0, 2.0, 4.0],
+            [3.0, 14.0, 4.0],
+            [700.0, 5.0, 3.0],
+            [760.0, 9.0, 3.0],
+            [720.0, 13.0, 3.0],
+        ];
+        let tris = vec![[0, 1, 2], [3, 5, 4]];
+        let (zb, _) = DepthBuffer::render(&verts, &tris, 800, 40, 2, true, &[100, 200]);
+        assert!(
+            zb.width * 16 > 8 * KEY_STRETCH,
+            "a band spans many stretches"
+        );
+        // Barycentric coordinates of a sample's centre in each triangle.
+        let inside = |t: &[u32; 3], x: f32, y: f32| {
+            let [a, b, c] = t.map(|i| verts[i as usize]);
+            let area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+            let l1 = ((x - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (y - a[1])) / area;
+            let l2 = ((b[0] - a[0]) * (y - a[1]) - (x - a[0]) * (b[1] - a[1])) / area;
+            l1.min(l2).min(1.0 - l1 - l2)
+        };
+        let (mut kept, mut empty) = (0, 0);
+        for j in 0..zb.height {
+            for i in 0..zb.width {
+                let (x, y) = ((i as f32 + 0.5) / 2.0, (j as f32 + 0.5) / 2.0);
+                let margin = tris.iter().map(|t| inside(t, x, y)).fold(-1.0f32, f32::max);
+                let depth = zb.at(i as isize, j as isize);
+                if margin > 0.01 {
+                    assert!(depth.is_finite(), "sample {i},{j} inside, not kept");
+                    kept += 1;
+                } else if margin < -0.01 {
+                    assert_eq!(depth, f32::INFINITY, "sample {i},{j} outside");
+                    empty += 1;
+                }
+            }
+        }
+        assert!(
+            kept > 1000 && empty > 50 * kept,
+            "{kept} kept, {empty} empty"
+        );
     }
 
     #[test]
