@@ -14,7 +14,8 @@
 //! (orthographic): for positive floats the bits grow with the value, so a
 //! larger key is nearer (ties go to the later triangle), one compare does
 //! the depth test, no division is needed per sample, and 0 means empty.
-//! When the band is done, its keys go to the kept 32-bit depth buffer and
+//! When the band is done, its keys go to the kept 32-bit depth buffer (the
+//! stretches that hold a triangle; the rest stays zero, untouched) and
 //! its triangles straight into the flat-shaded `source` image (each output
 //! pixel the mean grey of its s×s samples), so no full-size triangle buffer
 //! is ever allocated.
