@@ -43,12 +43,7 @@ impl BoxMeans {
     /// plane that need not be made first (the same sums as
     /// [`BoxMeans::new`] of that plane).
     pub fn of_values(width: usize, height: usize, value: impl Fn(usize) -> f32) -> BoxMeans {
-        BoxMeans {
-            width,
-            height,
-            stride: table_stride(width),
-            tables: vec![table(width, height, value)],
-        }
+        BoxMeans::of_values_in(Vec::new(), width, height, value)
     }
 
     /// [`BoxMeans::of_values`], the table made in the memory of `spare`

@@ -141,9 +141,9 @@ pub fn link_with<'a>(
     let salience_of = |p: &PixelPath| salience::salience(&p.pixels, likelihood, &surround, sides);
     match traced {
         Traced::Chains(chains) => {
-            // Each chain's salience on its own (in parallel, in order), then
-            // the cut.
-            let measured: Vec<(PixelPath, f32)> = chains
+            // Each chain's salience on its own, in parallel; the cut keeps
+            // the chains' order.
+            let (paths, salience) = chains
                 .into_par_iter()
                 .map(|c| {
                     let p = PixelPath {
@@ -153,9 +153,6 @@ pub fn link_with<'a>(
                     let s = salience_of(&p);
                     (p, s)
                 })
-                .collect();
-            let (paths, salience) = measured
-                .into_iter()
                 .filter(|(_, s)| *s >= params.high)
                 .unzip();
             Linked {
