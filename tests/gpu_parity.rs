@@ -462,3 +462,53 @@ fn images_over_the_limits_are_errors_not_panics() {
         .compute(&lum, 8, 8, &FieldParams::default(), None, None)
         .is_ok());
 }
+
+/// The shared device under load: 8 threads, each with its own frame,
+/// dispatch and read 50 times while the others do the same (and poll the
+/// one device); every read maps and gives the first read's bits. A read
+/// once failed when another thread's poll fired its map callbacks late.
+#[test]
+fn frames_from_eight_threads_read_back_the_same_bits() {
+    let Some(gpu) = gpu() else { return };
+    let (lum, w, h) = luminance(
+        &fixtures()
+            .into_iter()
+            .find(|p| p.ends_with("text.png"))
+            .unwrap(),
+    );
+    // A 64×64 corner keeps 400 frames quick on a software adapter.
+    let side = 64.min(w).min(h);
+    let crop: Vec<f32> = (0..side * side)
+        .map(|i| lum[(i / side) * w + i % side])
+        .collect();
+    let params = FieldParams::default();
+    let run = |frame: &mut fewlines::gpu::Frame| -> GpuOutput {
+        gpu.upload(frame, &Planes::from(crop.clone()), None, 0.0)
+            .unwrap();
+        gpu.dispatch(frame, true).unwrap();
+        gpu.read(frame, true).unwrap()
+    };
+    let reference = run(&mut gpu.frame(side, side, &params).unwrap());
+    let reference = &reference;
+    std::thread::scope(|s| {
+        for t in 0..8 {
+            let run = &run;
+            let params = &params;
+            s.spawn(move || {
+                let mut frame = gpu.frame(side, side, params).unwrap();
+                for round in 0..50 {
+                    let out = run(&mut frame);
+                    assert_eq!(
+                        out.fields.likelihood, reference.fields.likelihood,
+                        "thread {t}, round {round}"
+                    );
+                    assert_eq!(
+                        out.ridges.as_ref().unwrap().is_ridge,
+                        reference.ridges.as_ref().unwrap().is_ridge,
+                        "thread {t}, round {round}"
+                    );
+                }
+            });
+        }
+    });
+}

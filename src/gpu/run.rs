@@ -13,6 +13,10 @@ use std::borrow::Cow;
 use wgpu::util::DeviceExt;
 use wgpu::{BindGroup, Buffer, BufferUsages, ComputePipeline, Device};
 
+/// How long a read waits for its staging buffers to map after the queue is
+/// idle: a bound, so a device that never answers is an error, not a hang.
+const MAP_WAIT: std::time::Duration = std::time::Duration::from_secs(30);
+
 /// The fixed-point step of the likelihood accumulator (see
 /// `shaders/fit_splat.wgsl`): 2⁻²⁶, so that a u32 holds sums below 64.
 pub const ACC_STEP: f32 = 1.0 / (1u32 << 26) as f32;
@@ -552,6 +556,40 @@ impl Gpu {
         self.wait()
     }
 
+    /// Waits for each of `count` map callbacks on `rx` itself, polling the
+    /// device meanwhile, for at most [`MAP_WAIT`]: whether buffer `k`
+    /// mapped. The device is shared by every thread of the process
+    /// (`Gpu::shared`), and a poll on another thread may fire this read's
+    /// callbacks after this thread's own poll has returned, so what has
+    /// arrived when `wait` returns is not yet all there is.
+    fn wait_for_maps(
+        &self,
+        rx: &std::sync::mpsc::Receiver<(usize, bool)>,
+        count: usize,
+    ) -> Vec<bool> {
+        use std::sync::mpsc::RecvTimeoutError;
+        let mut mapped = vec![false; count];
+        let mut pending = count;
+        let deadline = std::time::Instant::now() + MAP_WAIT;
+        while pending > 0 {
+            match rx.recv_timeout(std::time::Duration::from_millis(20)) {
+                Ok((k, ok)) => {
+                    mapped[k] = ok;
+                    pending -= 1;
+                }
+                // Every callback has run or was dropped unrun.
+                Err(RecvTimeoutError::Disconnected) => break,
+                Err(RecvTimeoutError::Timeout) => {
+                    if std::time::Instant::now() >= deadline {
+                        break;
+                    }
+                    let _ = self.device.poll(wgpu::PollType::Poll);
+                }
+            }
+        }
+        mapped
+    }
+
     /// Reads a dispatched frame back into the CPU's types.
     pub fn read(&self, frame: &Frame, ridges: bool) -> Result<GpuOutput, GpuError> {
         let n = (frame.width * frame.height) as u64;
@@ -588,10 +626,7 @@ impl Gpu {
         }
         drop(tx);
         let waited = self.wait();
-        let mut mapped = vec![false; staging.len()];
-        for (k, ok) in rx.try_iter() {
-            mapped[k] = ok;
-        }
+        let mapped = self.wait_for_maps(&rx, staging.len());
         // Copy out what mapped, and unmap it all, so that the frame's next
         // read finds its staging buffers free whatever happened here.
         let mut data: Vec<Vec<u8>> = Vec::with_capacity(staging.len());
