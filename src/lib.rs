@@ -31,6 +31,7 @@ pub mod fuzzing;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod guide;
+pub mod line_stats;
 pub mod mesh;
 pub mod parts;
 pub mod percent;

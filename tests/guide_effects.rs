@@ -114,14 +114,16 @@ fn a_guide_across_a_gap_joins_two_collinear_segments() {
 }
 
 /// The direction in degrees of the stroke along y ≈ 136 between x = 86 and
-/// x = 106, around where the guide crosses it (positive: y grows with x).
+/// x = 106, around where the guide crosses it (positive: y grows with x),
+/// from the stroke's ridge samples: the turn is a fraction of a pixel over
+/// 20 px, within what the centre line's refit may straighten.
 fn angle_at_crossing(d: &Drawing) -> f64 {
     let near = |x: f64| {
-        samples(d)
-            .into_iter()
-            .filter(|(_, p)| (p.y - 136.0).abs() < 4.0)
-            .min_by(|a, b| (a.1.x - x).abs().total_cmp(&(b.1.x - x).abs()))
-            .map(|(_, p)| p)
+        d.strokes
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .filter(|p| (p.y - 136.0).abs() < 4.0)
+            .min_by(|a, b| (a.x - x).abs().total_cmp(&(b.x - x).abs()))
             .unwrap()
     };
     let (a, b) = (near(86.0), near(106.0));

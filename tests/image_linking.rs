@@ -14,10 +14,14 @@ use image::DynamicImage;
 use kurbo::{ParamCurve, ParamCurveArclen, Point};
 
 /// Points along a stroke's curve, 20 per segment.
+/// Points about 1 px apart along a stroke's curve (so a count is a length).
 fn points(s: &fewlines::Stroke) -> Vec<Point> {
     s.curve
         .segments()
-        .flat_map(|seg| (0..20).map(move |k| seg.eval(k as f64 / 20.0)))
+        .flat_map(|seg| {
+            let n = (seg.arclen(0.1).ceil() as usize).max(1);
+            (0..n).map(move |k| seg.eval(k as f64 / n as f64))
+        })
         .collect()
 }
 
@@ -174,13 +178,16 @@ fn twenty_four_disks_on_texture_are_outlined() {
     );
     let d = draw(&img);
     let pts: Vec<Point> = d.strokes.iter().flat_map(points).collect();
+    // What linking found lies within 2 px of the circle; the centre line
+    // may lie up to the refit's tolerance from that.
+    let reach = 2.0 + fewlines::curve::refit::IMAGE_TOLERANCE;
     for k in 0..24 {
         let (cx, cy) = centre(k);
         let covered = (0..180)
             .filter(|&a| {
                 let t = a as f32 / 180.0 * std::f32::consts::TAU;
                 let q = Point::new(f64::from(cx + r * t.cos()), f64::from(cy + r * t.sin()));
-                pts.iter().any(|p| p.distance(q) < 2.0)
+                pts.iter().any(|p| p.distance(q) < reach)
             })
             .count();
         assert!(
@@ -211,7 +218,12 @@ fn raising_t_h_only_removes_strokes() {
                     ..ImageOptions::default()
                 },
             );
-            d.strokes.iter().map(points).collect::<Vec<_>>()
+            // The strokes' ridge samples: an end carried onto a line that
+            // a higher T_h removes stays where it stopped instead.
+            d.strokes
+                .iter()
+                .map(|s| s.points.clone())
+                .collect::<Vec<_>>()
         };
         let (a, b, c) = (at(0.05), at(0.1), at(0.2));
         assert!(

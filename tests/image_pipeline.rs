@@ -59,9 +59,12 @@ fn a_disk_becomes_one_closed_stroke_on_its_circle() {
     let stroke = &drawing.strokes[0];
     assert!(stroke.closed);
     assert_eq!(stroke.kind, LineKind::Image);
+    // Within the refit's tolerance of the smoothed ridge, which lies
+    // within a fifth of a pixel of the circle.
+    let tolerance = fewlines::curve::refit::IMAGE_TOLERANCE + 0.2;
     for p in &curve_points(&drawing)[0] {
         let r = (p.x - 48.0).hypot(p.y - 48.0);
-        assert!((r - 30.0).abs() < 0.75, "curve point at radius {r}");
+        assert!((r - 30.0).abs() < tolerance, "curve point at radius {r}");
     }
 }
 

@@ -173,17 +173,34 @@ fn directed_chaining_gives_more_and_shorter_chains() {
     }
 }
 
+/// How far each stroke's curve ends lie from its chain's end points, for
+/// the ends that are not junctions: an end carried onto (or cut back to)
+/// another stroke's line lies on that line instead.
 fn end_gaps(d: &Drawing) -> Vec<f64> {
+    let on_another = |k: usize, p: kurbo::Point| {
+        d.strokes.iter().enumerate().any(|(j, o)| {
+            j != k
+                && o.visible == d.strokes[k].visible
+                && o.curve
+                    .segments()
+                    .any(|seg| kurbo::ParamCurveNearest::nearest(&seg, p, 1e-9).distance_sq < 1e-6)
+        })
+    };
     d.strokes
         .iter()
-        .filter(|s| !s.closed && s.points.len() >= 6)
-        .flat_map(|s| {
+        .enumerate()
+        .filter(|(_, s)| !s.closed && s.points.len() >= 6)
+        .flat_map(|(k, s)| {
             let segs: Vec<_> = s.curve.segments().collect();
             let (a, b) = (segs[0].eval(0.0), segs[segs.len() - 1].eval(1.0));
             [
-                a.distance(s.points[0]),
-                b.distance(*s.points.last().unwrap()),
+                (a, a.distance(s.points[0])),
+                (b, b.distance(*s.points.last().unwrap())),
             ]
+            .into_iter()
+            .filter(move |&(p, _)| !on_another(k, p))
+            .map(|(_, gap)| gap)
+            .collect::<Vec<_>>()
         })
         .collect()
 }
@@ -604,7 +621,15 @@ fn order_and_graph_can_differ_per_kind() {
     assert_eq!(creases, 3, "order 2: one line segment per crease edge");
     let outline: Vec<_> = d.strokes_of(LineKind::Silhouette, true).collect();
     assert!(outline.len() == 1 && outline[0].closed);
-    assert!(outline[0].curve.segments().count() >= 6);
+    // Order 3: the hexagon's B-spline, curved (a handle off its chord).
+    let curved = outline[0].curve.segments().any(|seg| {
+        let c = seg.to_cubic();
+        let chord = kurbo::Line::new(c.p0, c.p3);
+        [c.p1, c.p2]
+            .iter()
+            .any(|&p| kurbo::ParamCurveNearest::nearest(&chord, p, 1e-9).distance_sq > 1.0)
+    });
+    assert!(curved, "{:?}", outline[0].curve);
 
     // Directed silhouettes only: more silhouette chains, caps untouched in kind.
     let m = mesh("bunny-npm.obj");

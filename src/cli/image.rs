@@ -46,6 +46,11 @@ pub struct ImageArgs {
     /// photograph inside).
     #[arg(long, value_enum, default_value_t = SourceMode::Embed, value_name = "MODE")]
     pub source: SourceMode,
+    /// Print the centre lines' figures on stderr: strokes, segments and
+    /// turning per 100 px, the share of ends stopping short of a line,
+    /// short strokes, the median length.
+    #[arg(long)]
+    pub stats: bool,
 }
 
 /// Runs `fewlines image`.
@@ -60,6 +65,7 @@ pub fn run(args: &ImageArgs) -> Result<()> {
         settings: &settings,
         options: &writing,
         source: args.source,
+        stats: args.stats,
     };
     let batch = args.inputs.len() > 1 || is_dir_target(&args.output);
     let format = if batch {
@@ -174,6 +180,8 @@ struct Out<'a> {
     settings: &'a OutputSettings,
     options: &'a OutputOptions,
     source: SourceMode,
+    /// Print the centre lines' figures (`--stats`).
+    stats: bool,
 }
 
 /// Draws one input through the staged pipeline, guided by the curves of
@@ -198,6 +206,9 @@ fn draw_one(
         pipeline.set_guidance(Some(curves.clone()));
     }
     let mut drawing = pipeline.drawing()?;
+    if out.stats {
+        super::print_line_stats(input, &drawing);
+    }
     if let Some(w) = pipeline.backend_report().warning() {
         // Once a process: a batch falls back for the same reason each time.
         static WARNED: std::sync::Once = std::sync::Once::new();

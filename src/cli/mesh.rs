@@ -388,6 +388,7 @@ pub fn run(args: &MeshArgs) -> anyhow::Result<()> {
         eprintln!("fewlines: warning: {}: {w}", args.input.display());
     }
     if args.stats {
+        super::print_line_stats(&args.input, &result.drawing);
         eprintln!(
             "{}: {} vertices welded, {} degenerate faces dropped",
             args.input.display(),

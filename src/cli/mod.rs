@@ -156,6 +156,22 @@ pub fn one_line(e: &anyhow::Error) -> String {
     text.replace('\n', " ")
 }
 
+/// Prints `--stats`'s centre-line figures of a drawing on stderr, one line.
+fn print_line_stats(input: &std::path::Path, drawing: &fewlines::Drawing) {
+    let s = fewlines::line_stats::line_stats(drawing);
+    eprintln!(
+        "{}: {} strokes, {:.2} segments and {:.1}° turning per 100 px, {:.3} of ends open, {:.3} under 20 px, {:.3} under 12 px, median {:.1} px",
+        input.display(),
+        s.strokes,
+        s.segments_per_100px,
+        s.turning_per_100px,
+        s.open_junction_share,
+        s.share_under_20px,
+        s.share_under_12px,
+        s.median_length
+    );
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

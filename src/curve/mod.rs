@@ -4,7 +4,12 @@
 
 pub mod bspline;
 pub mod catmull_rom;
+mod fit_cubic;
+pub mod junction;
+pub mod refit;
 pub mod sampling;
 
 pub use bspline::uniform_bspline;
 pub use catmull_rom::catmull_rom;
+pub use junction::close_junctions;
+pub use refit::refit;

@@ -702,6 +702,7 @@ pub fn render(
         });
         strokes.extend(made);
     }
+    crate::curve::junction::close_stroke_junctions(&mut strokes);
     let units = opts
         .units
         .or(report.format.map(Format::default_units))
@@ -787,10 +788,13 @@ fn make_strokes(
             return None;
         }
         let mean = weights.iter().sum::<f32>() / weights.len().max(1) as f32;
+        let profile: Vec<f32> = profile.into_iter().map(|x| x as f32).collect();
+        let (curve, profile) =
+            crate::curve::refit(&curve, &profile, crate::curve::refit::MESH_TOLERANCE);
         Some(Stroke {
             kind,
             points,
-            profile: profile.into_iter().map(|x| x as f32).collect(),
+            profile,
             curve,
             closed,
             width: opts.weight_scale,

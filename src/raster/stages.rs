@@ -175,10 +175,12 @@ pub fn strokes(
     opts: &ImageOptions,
 ) -> Vec<Stroke> {
     let params = strokes_key(opts);
-    linked
+    let mut made: Vec<Stroke> = linked
         .paths
         .par_iter()
         .zip(&linked.salience)
         .filter_map(|(p, &s)| strokes::build_stroke(p, s, ridges, fields, &params))
-        .collect()
+        .collect();
+    crate::curve::junction::close_stroke_junctions(&mut made);
+    made
 }

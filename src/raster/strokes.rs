@@ -5,6 +5,7 @@
 use super::extract::PixelPath;
 use super::fields::Fields;
 use super::ridge::Ridges;
+use crate::curve::refit::{refit, IMAGE_TOLERANCE};
 use crate::curve::{catmull_rom, sampling::sample_points};
 use crate::{LineKind, Stroke, StrokeAttributes};
 use kurbo::Point;
@@ -77,6 +78,8 @@ pub fn build_stroke(
             ]
         })
         .collect();
+    // T_c judges the ridge points as traced; the smoothing below shapes
+    // the line, not which lines there are.
     let mut length: f32 = points
         .windows(2)
         .map(|s| (s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1]))
@@ -106,6 +109,7 @@ pub fn build_stroke(
     if opacity <= 0.0 {
         return None;
     }
+    let points = smooth_along(&points, path.closed, SMOOTHING_PASSES);
     let normals: Vec<[f32; 2]> = path.pixels.iter().map(|&i| ridges.normal[i]).collect();
     let kept = sample_points(&points, &normals, path.closed);
     let samples: Vec<Point> = kept
@@ -114,7 +118,7 @@ pub fn build_stroke(
         .collect();
     Some(Stroke {
         kind: LineKind::Image,
-        curve: catmull_rom(&samples, path.closed),
+        curve: refit(&catmull_rom(&samples, path.closed), &[], IMAGE_TOLERANCE).0,
         points: samples,
         profile: Vec::new(),
         closed: path.closed,
@@ -129,6 +133,44 @@ pub fn build_stroke(
             cut_ends: [false; 2],
         },
     })
+}
+
+/// Rounds of [`smooth_along`] on a stroke's ridge points: σ = √8 ≈ 2.8 px,
+/// under the BSDS matching distance (4.3 px at 481×321) and above the
+/// ridge offsets' noise. With 0, 4, 8 and 16 rounds the fitted lines of
+/// the BSDS photographs turned 196°, 161°, 149° and 124° per 100 px.
+const SMOOTHING_PASSES: usize = 16;
+
+/// The sub-pixel ridge points smoothed along the path: `passes` rounds of
+/// the [1, 2, 1]/4 kernel (a binomial, so a Gaussian of σ = √(passes/2)
+/// points, about as many pixels), which takes out the pixel grid's
+/// zig-zag and the ridge offsets' noise while a contour's shape, a few
+/// pixels and more across, stays. An open path keeps its end points; a
+/// closed one wraps.
+fn smooth_along(points: &[[f32; 2]], closed: bool, passes: usize) -> Vec<[f32; 2]> {
+    let n = points.len();
+    let mut cur = points.to_vec();
+    if n < 3 {
+        return cur;
+    }
+    let mut next = cur.clone();
+    for _ in 0..passes {
+        for i in 0..n {
+            let (a, b) = if closed {
+                ((i + n - 1) % n, (i + 1) % n)
+            } else if i == 0 || i == n - 1 {
+                next[i] = cur[i];
+                continue;
+            } else {
+                (i - 1, i + 1)
+            };
+            for c in 0..2 {
+                next[i][c] = 0.25 * (cur[a][c] + 2.0 * cur[i][c] + cur[b][c]);
+            }
+        }
+        std::mem::swap(&mut cur, &mut next);
+    }
+    cur
 }
 
 #[cfg(test)]

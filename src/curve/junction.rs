@@ -1,0 +1,448 @@
+//! Junctions closed: a centre line that ends just short of another line
+//! (a T-junction's stem before its bar, two halves of an L that do not
+//! quite meet) is carried onto it, so that the drawn lines enclose their
+//! regions and a vector editor's paint bucket fills them.
+//!
+//! An open end is moved onto the nearest point of another curve when that
+//! point lies within [`REACH`] and ahead of the end (within 80° of its
+//! outward tangent; a line running beside the end's stroke is not a
+//! junction). An end that runs on through another line and stops within
+//! [`TAIL`] past it is first cut back onto that line. The end's last Bézier handle moves with it,
+//! so the end keeps its direction and the curve stays within the reach of
+//! where it was. Ends are handled in order, each against the curves as
+//! they stand, so the result does not depend on the thread count.
+
+use kurbo::{
+    BezPath, ParamCurve, ParamCurveDeriv, ParamCurveNearest, PathEl, PathSeg, Point, Vec2,
+};
+use std::collections::HashMap;
+
+/// How far, in canvas pixels, an end is carried to meet another line.
+pub const REACH: f64 = 4.0;
+
+/// The cosine of the widest angle between an end's outward tangent and the
+/// direction to the point it is carried to (80°).
+const AHEAD_COS: f64 = 0.17;
+
+/// How far back from an end, in pixels, a crossing makes the rest an
+/// overshoot to cut off.
+const TAIL: f64 = 2.0 * REACH;
+
+/// Samples along an end segment when looking for an overshoot.
+const TAIL_SAMPLES: usize = 128;
+
+/// The shortest chord, in pixels, an end segment keeps when cut back or
+/// carried onto a line.
+const MIN_KEPT: f64 = 2.0;
+
+/// A tail point this near another line (px) touches it.
+const TOUCH: f64 = 0.5;
+
+/// Ends nearer to their target than this (px) are taken as on it already.
+const ON_LINE: f64 = 1e-3;
+
+/// Spacing of the points the candidate search samples, in pixels.
+const SAMPLE_STEP: f64 = 0.5;
+
+/// Carries every open end of `curves` that stops within [`REACH`] short of
+/// another curve onto it. `closed[k]` says that curve `k` is a loop (it has
+/// no ends); `movable[k]` false leaves curve k's ends where they are
+/// (it is still a target).
+pub fn close_junctions(curves: &mut [BezPath], closed: &[bool], movable: &[bool]) {
+    let grid = Grid::new(curves);
+    for k in 0..curves.len() {
+        if closed[k] || !movable[k] || curves[k].segments().next().is_none() {
+            continue;
+        }
+        for at_end in [false, true] {
+            trim_overshoot(curves, &grid, k, at_end);
+            let Some((point, outward)) = end_of(&curves[k], at_end) else {
+                continue;
+            };
+            let Some(target) = nearest_ahead(curves, &grid, k, point, outward) else {
+                continue;
+            };
+            if end_chord(&curves[k], at_end) < MIN_KEPT.max((target - point).hypot()) {
+                continue;
+            }
+            move_end(&mut curves[k], at_end, target);
+        }
+    }
+}
+
+/// Cuts an end that runs on past another line back to where it meets
+/// that line: the point of the end segment nearest another curve, among
+/// the samples within [`TAIL`] of the end that come within [`TOUCH`] of
+/// one, nearest the end. Then the end lies on the line (a T-junction's
+/// stem stops on its bar instead of poking through).
+fn trim_overshoot(curves: &mut [BezPath], grid: &Grid, k: usize, at_end: bool) {
+    let segs: Vec<PathSeg> = curves[k].segments().collect();
+    let Some(&seg) = (if at_end { segs.last() } else { segs.first() }) else {
+        return;
+    };
+    let at = |i: usize| {
+        let u = i as f64 / TAIL_SAMPLES as f64;
+        if at_end {
+            1.0 - u
+        } else {
+            u
+        }
+    };
+    let mut previous = seg.eval(at(0));
+    let mut travelled = 0.0;
+    let mut best: Option<(f64, f64, Point)> = None;
+    for i in 1..TAIL_SAMPLES {
+        let t = at(i);
+        let p = seg.eval(t);
+        travelled += (p - previous).hypot();
+        previous = p;
+        if travelled > TAIL {
+            break;
+        }
+        match nearest_other(curves, grid, k, p) {
+            Some((d, q)) if d < TOUCH && best.is_none_or(|b| d < b.0) => {
+                best = Some((d, t, q));
+            }
+            Some((d, _)) if d < TOUCH => {}
+            // The first touch, nearest the end, is the one kept.
+            _ if best.is_some() => break,
+            _ => {}
+        }
+    }
+    let Some((_, t, q)) = best else {
+        return;
+    };
+    let kept = if at_end {
+        seg.subsegment(0.0..t)
+    } else {
+        seg.subsegment(t..1.0)
+    };
+    // A cut leaving a sliver of the end segment would leave the end
+    // without a direction: the overshoot stays.
+    if (kept.end() - kept.start()).hypot() < MIN_KEPT {
+        return;
+    }
+    let mut path = replace_end_segment(&curves[k], at_end, kept);
+    move_end(&mut path, at_end, q);
+    curves[k] = path;
+}
+
+/// The nearest point of a curve other than `own` within [`REACH`] of `p`,
+/// with its distance.
+fn nearest_other(curves: &[BezPath], grid: &Grid, own: usize, p: Point) -> Option<(f64, Point)> {
+    let mut best: Option<(f64, Point)> = None;
+    for other in grid.curves_near(p) {
+        if other == own {
+            continue;
+        }
+        for seg in curves[other].segments() {
+            let near = seg.nearest(p, 1e-9);
+            let d = near.distance_sq.sqrt();
+            if d <= REACH && best.is_none_or(|b| d < b.0) {
+                best = Some((d, seg.eval(near.t)));
+            }
+        }
+    }
+    best
+}
+
+/// `path` with its first (or last) segment replaced by `seg`, which starts
+/// (ends) where the old one ended (started).
+fn replace_end_segment(path: &BezPath, at_end: bool, seg: PathSeg) -> BezPath {
+    let els = path.elements();
+    let mut out = BezPath::new();
+    let el = |s: PathSeg| match s {
+        PathSeg::Line(l) => PathEl::LineTo(l.p1),
+        PathSeg::Quad(q) => PathEl::QuadTo(q.p1, q.p2),
+        PathSeg::Cubic(c) => PathEl::CurveTo(c.p1, c.p2, c.p3),
+    };
+    if at_end {
+        let Some(last) = els.iter().rposition(|e| !matches!(e, PathEl::ClosePath)) else {
+            return path.clone();
+        };
+        for &e in &els[..last] {
+            out.push(e);
+        }
+        out.push(el(seg));
+        for &e in &els[last + 1..] {
+            out.push(e);
+        }
+    } else {
+        out.move_to(seg.start());
+        out.push(el(seg));
+        for &e in els.iter().skip(2) {
+            out.push(e);
+        }
+    }
+    out
+}
+
+/// [`close_junctions`] over a drawing's strokes: the visible strokes'
+/// ends meet the visible lines, the hidden strokes' the hidden lines.
+pub fn close_stroke_junctions(strokes: &mut [crate::Stroke]) {
+    for visible in [true, false] {
+        let members: Vec<usize> = (0..strokes.len())
+            .filter(|&k| strokes[k].visible == visible)
+            .collect();
+        let mut curves: Vec<BezPath> = members
+            .iter()
+            .map(|&k| std::mem::take(&mut strokes[k].curve))
+            .collect();
+        let closed: Vec<bool> = members.iter().map(|&k| strokes[k].closed).collect();
+        close_junctions(&mut curves, &closed, &vec![true; members.len()]);
+        for (&k, c) in members.iter().zip(curves) {
+            strokes[k].curve = c;
+        }
+    }
+}
+
+/// The chord of the end segment at one end of `path`.
+fn end_chord(path: &BezPath, at_end: bool) -> f64 {
+    let seg = if at_end {
+        path.segments().last()
+    } else {
+        path.segments().next()
+    };
+    seg.map_or(0.0, |s| (s.end() - s.start()).hypot())
+}
+
+/// An end of `path`: its point and outward unit tangent.
+fn end_of(path: &BezPath, at_end: bool) -> Option<(Point, Vec2)> {
+    let seg = if at_end {
+        path.segments().last()?
+    } else {
+        path.segments().next()?
+    };
+    let (point, tangent) = if at_end {
+        (seg.end(), derivative(seg, 1.0))
+    } else {
+        (seg.start(), -derivative(seg, 0.0))
+    };
+    let len = tangent.hypot();
+    (len > 1e-12).then(|| (point, tangent / len))
+}
+
+/// The derivative of a segment at `t`, falling back to the chord where a
+/// cubic's handle sits on its end point.
+fn derivative(seg: PathSeg, t: f64) -> Vec2 {
+    let d = match seg {
+        PathSeg::Line(l) => l.deriv().eval(t).to_vec2(),
+        PathSeg::Quad(q) => q.deriv().eval(t).to_vec2(),
+        PathSeg::Cubic(c) => c.deriv().eval(t).to_vec2(),
+    };
+    if d.hypot() > 1e-9 {
+        d
+    } else {
+        seg.end() - seg.start()
+    }
+}
+
+/// The nearest point of a curve other than `own` within [`REACH`] of
+/// `point` and ahead of it along `outward`.
+fn nearest_ahead(
+    curves: &[BezPath],
+    grid: &Grid,
+    own: usize,
+    point: Point,
+    outward: Vec2,
+) -> Option<Point> {
+    let mut best: Option<(f64, Point)> = None;
+    for other in grid.curves_near(point) {
+        if other == own {
+            continue;
+        }
+        for seg in curves[other].segments() {
+            let near = seg.nearest(point, 1e-9);
+            let distance = near.distance_sq.sqrt();
+            if distance > REACH || best.is_some_and(|(d, _)| d <= distance) {
+                continue;
+            }
+            let q = seg.eval(near.t);
+            let to = q - point;
+            if distance > ON_LINE && to.dot(outward) < AHEAD_COS * distance {
+                continue;
+            }
+            best = Some((distance, q));
+        }
+    }
+    best.filter(|&(d, _)| d > ON_LINE).map(|(_, q)| q)
+}
+
+/// Moves one end of `path` to `target`, its neighbouring handle by the same
+/// step.
+fn move_end(path: &mut BezPath, at_end: bool, target: Point) {
+    let els = path.elements_mut();
+    if at_end {
+        let Some(k) = els.iter().rposition(|e| !matches!(e, PathEl::ClosePath)) else {
+            return;
+        };
+        els[k] = match els[k] {
+            PathEl::LineTo(_) => PathEl::LineTo(target),
+            PathEl::QuadTo(a, b) => PathEl::QuadTo(a + (target - b), target),
+            PathEl::CurveTo(a, b, c) => PathEl::CurveTo(a, b + (target - c), target),
+            other => other,
+        };
+    } else {
+        let PathEl::MoveTo(start) = els[0] else {
+            return;
+        };
+        let step = target - start;
+        els[0] = PathEl::MoveTo(target);
+        if let Some(next) = els.get_mut(1) {
+            *next = match *next {
+                PathEl::QuadTo(a, b) => PathEl::QuadTo(a + step, b),
+                PathEl::CurveTo(a, b, c) => PathEl::CurveTo(a + step, b, c),
+                other => other,
+            };
+        }
+    }
+}
+
+/// Which curves pass through each square cell of side [`REACH`], from
+/// points sampled every [`SAMPLE_STEP`] along them.
+struct Grid {
+    cells: HashMap<(i64, i64), Vec<usize>>,
+}
+
+impl Grid {
+    fn new(curves: &[BezPath]) -> Self {
+        let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        for (k, c) in curves.iter().enumerate() {
+            for seg in c.segments() {
+                let chord = (seg.end() - seg.start()).hypot();
+                let steps = ((chord.max(polygon_length(seg)) / SAMPLE_STEP).ceil() as usize)
+                    .clamp(1, 100_000);
+                for i in 0..=steps {
+                    let p = seg.eval(i as f64 / steps as f64);
+                    let cell = cell_of(p);
+                    let list = cells.entry(cell).or_default();
+                    if list.last() != Some(&k) {
+                        list.push(k);
+                    }
+                }
+            }
+        }
+        Grid { cells }
+    }
+
+    /// The curves with a sampled point in the 3×3 cells around `p`, each
+    /// once, in increasing order; ends move by at most [`REACH`], so a
+    /// curve within reach of `p` now is among them.
+    fn curves_near(&self, p: Point) -> Vec<usize> {
+        let (cx, cy) = cell_of(p);
+        let mut found: Vec<usize> = (-1..=1)
+            .flat_map(|dy| (-1..=1).map(move |dx| (cx + dx, cy + dy)))
+            .filter_map(|c| self.cells.get(&c))
+            .flatten()
+            .copied()
+            .collect();
+        found.sort_unstable();
+        found.dedup();
+        found
+    }
+}
+
+fn cell_of(p: Point) -> (i64, i64) {
+    ((p.x / REACH).floor() as i64, (p.y / REACH).floor() as i64)
+}
+
+/// The length of a segment's control polygon, at least its arc length.
+fn polygon_length(seg: PathSeg) -> f64 {
+    match seg {
+        PathSeg::Line(l) => (l.p1 - l.p0).hypot(),
+        PathSeg::Quad(q) => (q.p1 - q.p0).hypot() + (q.p2 - q.p1).hypot(),
+        PathSeg::Cubic(c) => (c.p1 - c.p0).hypot() + (c.p2 - c.p1).hypot() + (c.p3 - c.p2).hypot(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(a: (f64, f64), b: (f64, f64)) -> BezPath {
+        let mut p = BezPath::new();
+        p.move_to(a);
+        p.curve_to(
+            Point::new(a.0 + (b.0 - a.0) / 3.0, a.1 + (b.1 - a.1) / 3.0),
+            Point::new(a.0 + 2.0 * (b.0 - a.0) / 3.0, a.1 + 2.0 * (b.1 - a.1) / 3.0),
+            Point::from(b),
+        );
+        p
+    }
+
+    fn ends(p: &BezPath) -> (Point, Point) {
+        (
+            p.segments().next().unwrap().start(),
+            p.segments().last().unwrap().end(),
+        )
+    }
+
+    #[test]
+    fn a_stem_stopping_short_of_its_bar_ends_on_it() {
+        // The bar along y = 10; the stem comes down from y = 40 to 12.5.
+        let mut curves = vec![
+            line((0.0, 10.0), (60.0, 10.0)),
+            line((30.0, 40.0), (30.2, 12.5)),
+        ];
+        close_junctions(&mut curves, &[false; 2], &[true; 2]);
+        let (_, stem_end) = ends(&curves[1]);
+        assert!((stem_end.y - 10.0).abs() < 1e-6, "{stem_end:?}");
+        assert!((stem_end.x - 30.2).abs() < 1e-6, "{stem_end:?}");
+        // The bar's ends had nothing ahead of them: unchanged.
+        assert_eq!(
+            ends(&curves[0]),
+            (Point::new(0.0, 10.0), Point::new(60.0, 10.0))
+        );
+        // The stem's other end is far from everything.
+        assert_eq!(ends(&curves[1]).0, Point::new(30.0, 40.0));
+    }
+
+    #[test]
+    fn a_stem_poking_through_its_bar_is_cut_back_onto_it() {
+        // The stem comes down from y = 40 and runs on 3 px past the bar.
+        let mut curves = vec![
+            line((0.0, 10.0), (60.0, 10.0)),
+            line((30.0, 40.0), (30.0, 7.0)),
+        ];
+        close_junctions(&mut curves, &[false; 2], &[true; 2]);
+        let (start, end) = ends(&curves[1]);
+        assert_eq!(start, Point::new(30.0, 40.0));
+        assert!((end - Point::new(30.0, 10.0)).hypot() < 1e-6, "{end:?}");
+    }
+
+    #[test]
+    fn an_l_that_almost_meets_is_closed() {
+        let mut curves = vec![
+            line((0.0, 0.0), (30.0, 0.0)),
+            line((32.5, 2.0), (32.5, 40.0)),
+        ];
+        close_junctions(&mut curves, &[false; 2], &[true; 2]);
+        let (_, a_end) = ends(&curves[0]);
+        let (b_start, _) = ends(&curves[1]);
+        assert!((a_end - b_start).hypot() < 1e-6, "{a_end:?} {b_start:?}");
+    }
+
+    #[test]
+    fn lines_side_by_side_and_far_ends_are_left_alone() {
+        // Parallel lines 2 px apart: the nearest point of the other lies
+        // beside each end, not ahead of it.
+        let a = line((0.0, 0.0), (40.0, 0.0));
+        let b = line((5.0, 2.0), (35.0, 2.0));
+        let far = line((0.0, 20.0), (10.0, 20.0));
+        let mut curves = vec![a.clone(), b.clone(), far.clone()];
+        close_junctions(&mut curves, &[false; 3], &[true; 3]);
+        assert_eq!(curves, vec![a, b, far]);
+    }
+
+    #[test]
+    fn closed_and_unmovable_curves_keep_their_ends() {
+        let bar = line((0.0, 10.0), (60.0, 10.0));
+        let stem = line((30.0, 40.0), (30.0, 12.0));
+        let mut curves = vec![bar.clone(), stem.clone()];
+        close_junctions(&mut curves, &[false, false], &[true, false]);
+        assert_eq!(curves[1], stem);
+        let mut curves = vec![bar, stem.clone()];
+        close_junctions(&mut curves, &[false, true], &[true, true]);
+        assert_eq!(curves[1], stem);
+    }
+}

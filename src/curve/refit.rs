@@ -1,0 +1,363 @@
+//! The fewest cubic Béziers for a centre line: the Catmull-Rom or B-spline
+//! curve a pipeline made (one cubic per sample or control point) is fitted
+//! again within a tolerance of itself ([`IMAGE_TOLERANCE`], [`MESH_TOLERANCE`]), so that a stroke an illustrator
+//! opens has a node where the line needs one, not one every few pixels.
+//! The fit keeps G1 continuity where the source has it and keeps a corner
+//! (a join whose tangents differ) a corner.
+//!
+//! The fit (`curve/fit_cubic.rs`) is least squares on points sampled about
+//! every pixel along the source, with the source's own tangents at the
+//! ends of each fitted piece, split where the error is largest until every
+//! sample lies within the tolerance. kurbo's `fit_to_bezpath` was tried
+//! first: on some real ridge curves it spent minutes in arc-length
+//! inversions, and a drawing must not hang on its input.
+//!
+//! A stroke's width profile is indexed by the curve parameter (uniform over
+//! its segments, [`crate::Stroke::profile`]), so a refit moves it along:
+//! each new sample takes the old profile's value at the same fraction of
+//! the arc length.
+
+use super::fit_cubic::{fit_section, Sample};
+use kurbo::{BezPath, ParamCurve, ParamCurveArclen, ParamCurveDeriv, PathEl, PathSeg, Point, Vec2};
+
+/// How far, in canvas pixels, a refitted image centre line may lie from
+/// the smoothed curve the pipeline produced: a sixth of the BSDS matching
+/// distance. At 0.5 px the photographs' lines kept 4.9 cubics per 100 px,
+/// at 0.75 px 3.9, at 1 px 3.4 (docs/ARCHITECTURE.md, "Centre lines").
+pub const IMAGE_TOLERANCE: f64 = 0.75;
+
+/// The same for a mesh's B-spline, which already lies on the projected
+/// contour: half a pixel, so that the drawn silhouette stays within the
+/// Z-buffer's precision of the exact one.
+pub const MESH_TOLERANCE: f64 = 0.1;
+
+/// The tangent of the smallest angle between two segments' tangents that
+/// is a corner, not a smooth join (about 1°): Catmull-Rom and B-spline
+/// joins of order ≥ 3 are C1, so only real corners exceed it.
+const CORNER_TAN: f64 = 0.017;
+
+/// Accuracy of the arc lengths that move a profile along, in pixels.
+const ARCLEN_ACCURACY: f64 = 1e-3;
+
+/// Spacing of the samples the fit is made to, at most, in pixels.
+const SAMPLE_STEP: f64 = 1.0;
+
+/// `path` as few cubic Béziers within `accuracy` of it, each subpath on
+/// its own, corners kept.
+pub fn fewest_cubics(path: &BezPath, accuracy: f64) -> BezPath {
+    let mut out = BezPath::new();
+    // The current run of segments without a corner, fitted as one piece.
+    let mut section: Vec<PathSeg> = Vec::new();
+    let flush = |section: &mut Vec<PathSeg>, out: &mut BezPath| {
+        if !section.is_empty() {
+            fit_section(&samples(section), accuracy, out);
+            section.clear();
+        }
+    };
+    let mut last_end: Option<Point> = None;
+    let mut last_tangent: Option<Vec2> = None;
+    for &el in path.elements() {
+        match el {
+            PathEl::MoveTo(p) => {
+                flush(&mut section, &mut out);
+                out.move_to(p);
+                last_end = Some(p);
+                last_tangent = None;
+            }
+            PathEl::ClosePath => {
+                flush(&mut section, &mut out);
+                out.close_path();
+                last_tangent = None;
+            }
+            _ => {
+                let Some(seg) = last_end.and_then(|start| segment(start, el)) else {
+                    continue;
+                };
+                last_end = Some(seg.end());
+                if polygon(seg) < 1e-12 {
+                    continue;
+                }
+                let (t0, t1) = end_tangents(seg);
+                let corner = last_tangent.is_some_and(|prev| {
+                    prev.dot(t0) <= 0.0 || prev.cross(t0).abs() > prev.dot(t0) * CORNER_TAN
+                });
+                if corner {
+                    flush(&mut section, &mut out);
+                }
+                last_tangent = Some(t1);
+                section.push(seg);
+            }
+        }
+    }
+    flush(&mut section, &mut out);
+    out
+}
+
+/// The segment that `el` draws from `start`.
+fn segment(start: Point, el: PathEl) -> Option<PathSeg> {
+    Some(match el {
+        PathEl::LineTo(p) => PathSeg::Line(kurbo::Line::new(start, p)),
+        PathEl::QuadTo(a, p) => PathSeg::Quad(kurbo::QuadBez::new(start, a, p)),
+        PathEl::CurveTo(a, b, p) => PathSeg::Cubic(kurbo::CubicBez::new(start, a, b, p)),
+        _ => return None,
+    })
+}
+
+/// The unit tangents at a segment's start and end (its chord where a
+/// handle sits on its end point).
+fn end_tangents(seg: PathSeg) -> (Vec2, Vec2) {
+    (
+        unit_or_chord(seg, derivative(seg, 0.0)),
+        unit_or_chord(seg, derivative(seg, 1.0)),
+    )
+}
+
+fn unit_or_chord(seg: PathSeg, d: Vec2) -> Vec2 {
+    let v = if d.hypot() > 1e-9 {
+        d
+    } else {
+        seg.end() - seg.start()
+    };
+    let len = v.hypot();
+    if len > 0.0 {
+        v / len
+    } else {
+        Vec2::new(1.0, 0.0)
+    }
+}
+
+fn derivative(seg: PathSeg, t: f64) -> Vec2 {
+    match seg {
+        PathSeg::Line(l) => l.p1 - l.p0,
+        PathSeg::Quad(q) => q.deriv().eval(t).to_vec2(),
+        PathSeg::Cubic(c) => c.deriv().eval(t).to_vec2(),
+    }
+}
+
+/// The length of a segment's control polygon (at least its arc length).
+fn polygon(seg: PathSeg) -> f64 {
+    match seg {
+        PathSeg::Line(l) => (l.p1 - l.p0).hypot(),
+        PathSeg::Quad(q) => (q.p1 - q.p0).hypot() + (q.p2 - q.p1).hypot(),
+        PathSeg::Cubic(c) => (c.p1 - c.p0).hypot() + (c.p2 - c.p1).hypot() + (c.p3 - c.p2).hypot(),
+    }
+}
+
+/// Points about [`SAMPLE_STEP`] apart along a corner-free run of segments,
+/// each with the unit tangent of the source there; the first is the run's
+/// start, the last its end.
+fn samples(section: &[PathSeg]) -> Vec<Sample> {
+    let mut out = Vec::new();
+    for (k, &seg) in section.iter().enumerate() {
+        let steps = ((polygon(seg) / SAMPLE_STEP).ceil() as usize).clamp(1, 4096);
+        let first = if k == 0 { 0 } else { 1 };
+        for i in first..=steps {
+            let t = i as f64 / steps as f64;
+            out.push(Sample {
+                point: seg.eval(t),
+                tangent: unit_or_chord(seg, derivative(seg, t)),
+            });
+        }
+    }
+    out
+}
+
+/// `path` refitted as [`fewest_cubics`] within `tolerance`, with
+/// `profile` (relative widths at uniform curve parameters; empty for a
+/// constant width) moved onto the new curve's parameter. Keeps the source
+/// where the fit would have more segments than it (a polyline of a few
+/// long lines, say) or comes out empty.
+pub fn refit(path: &BezPath, profile: &[f32], tolerance: f64) -> (BezPath, Vec<f32>) {
+    let fitted = fewest_cubics(path, tolerance);
+    let old = segments(path);
+    let new = segments(&fitted);
+    if new.is_empty() || new.len() >= old.len() {
+        return (path.clone(), profile.to_vec());
+    }
+    if profile.len() < 2 {
+        return (fitted, profile.to_vec());
+    }
+    let old_lengths = cumulative(&old);
+    let new_lengths = cumulative(&new);
+    let (old_total, new_total) = (total(&old_lengths), total(&new_lengths));
+    let last = (profile.len() - 1) as f64;
+    let moved = (0..profile.len())
+        .map(|k| {
+            let u = k as f64 / last;
+            let fraction = if new_total > 0.0 {
+                length_at(&new, &new_lengths, u) / new_total
+            } else {
+                u
+            };
+            let u_old = parameter_at(&old, &old_lengths, fraction * old_total);
+            value_at(profile, u_old)
+        })
+        .collect();
+    (fitted, moved)
+}
+
+/// The path's segments, in order, over all subpaths.
+fn segments(path: &BezPath) -> Vec<PathSeg> {
+    path.segments().collect()
+}
+
+/// The arc length from the start to the end of each segment.
+fn cumulative(segs: &[PathSeg]) -> Vec<f64> {
+    segs.iter()
+        .scan(0.0, |sum, s| {
+            *sum += s.arclen(ARCLEN_ACCURACY);
+            Some(*sum)
+        })
+        .collect()
+}
+
+fn total(lengths: &[f64]) -> f64 {
+    lengths.last().copied().unwrap_or(0.0)
+}
+
+/// The arc length at curve parameter `u` ∈ [0, 1], uniform over segments.
+fn length_at(segs: &[PathSeg], lengths: &[f64], u: f64) -> f64 {
+    let n = segs.len();
+    let x = (u.clamp(0.0, 1.0) * n as f64).min(n as f64 - 1e-12);
+    let k = x as usize;
+    let before = if k == 0 { 0.0 } else { lengths[k - 1] };
+    before
+        + segs[k]
+            .subsegment(0.0..x - k as f64)
+            .arclen(ARCLEN_ACCURACY)
+}
+
+/// The curve parameter (uniform over segments, in [0, 1]) at arc length `s`.
+fn parameter_at(segs: &[PathSeg], lengths: &[f64], s: f64) -> f64 {
+    let n = segs.len();
+    let k = lengths.partition_point(|&l| l < s).min(n - 1);
+    let before = if k == 0 { 0.0 } else { lengths[k - 1] };
+    let own = lengths[k] - before;
+    let t = if own > 0.0 {
+        segs[k]
+            .inv_arclen((s - before).clamp(0.0, own), ARCLEN_ACCURACY)
+            .clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (k as f64 + t) / n as f64
+}
+
+/// The profile's value at parameter `u` ∈ [0, 1], linear between samples.
+fn value_at(profile: &[f32], u: f64) -> f32 {
+    let x = u.clamp(0.0, 1.0) * (profile.len() - 1) as f64;
+    let k = (x as usize).min(profile.len() - 2);
+    let t = (x - k as f64) as f32;
+    profile[k] + (profile[k + 1] - profile[k]) * t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::catmull_rom;
+    use kurbo::{ParamCurveNearest, Point};
+
+    /// The largest distance from points sampled on `a` to the curve `b`.
+    fn distance_from(a: &BezPath, b: &BezPath) -> f64 {
+        let targets: Vec<PathSeg> = b.segments().collect();
+        a.segments()
+            .flat_map(|s| (0..=16).map(move |i| s.eval(f64::from(i) / 16.0)))
+            .map(|p| {
+                targets
+                    .iter()
+                    .map(|t| t.nearest(p, 1e-6).distance_sq.sqrt())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    fn arc_points(radius: f64, count: usize, jitter: f64) -> Vec<Point> {
+        (0..count)
+            .map(|i| {
+                let a = i as f64 * 0.05;
+                // A fixed, sub-pixel wobble like that of ridge points.
+                let r = radius + jitter * ((i * 7 % 5) as f64 - 2.0) / 2.0;
+                Point::new(100.0 + r * a.cos(), 100.0 + r * a.sin())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_smooth_arc_takes_few_cubics_within_the_tolerance() {
+        // 60 samples on a quarter-and-more arc of radius 60 px: 59 cubics.
+        let source = catmull_rom(&arc_points(60.0, 60, 0.0), false);
+        let (fitted, _) = refit(&source, &[], IMAGE_TOLERANCE);
+        let n = fitted.segments().count();
+        assert!(n <= 4, "{n} cubics for a 177 px arc");
+        assert!(distance_from(&fitted, &source) <= IMAGE_TOLERANCE + 0.05);
+        assert!(distance_from(&source, &fitted) <= IMAGE_TOLERANCE + 0.05);
+        assert_eq!(
+            fitted.segments().next().unwrap().start(),
+            source.segments().next().unwrap().start()
+        );
+    }
+
+    #[test]
+    fn a_wobbly_line_stays_within_the_tolerance() {
+        let source = catmull_rom(&arc_points(80.0, 50, 0.3), false);
+        let (fitted, _) = refit(&source, &[], IMAGE_TOLERANCE);
+        assert!(fitted.segments().count() < source.segments().count() / 3);
+        assert!(distance_from(&fitted, &source) <= IMAGE_TOLERANCE + 0.05);
+    }
+
+    #[test]
+    fn a_corner_stays_a_corner() {
+        // Two straight runs of polyline meeting at a right angle.
+        let mut source = BezPath::new();
+        source.move_to((0.0, 0.0));
+        for i in 1..=20 {
+            source.line_to((f64::from(i) * 2.0, 0.0));
+        }
+        for i in 1..=20 {
+            source.line_to((40.0, f64::from(i) * 2.0));
+        }
+        let (fitted, _) = refit(&source, &[], IMAGE_TOLERANCE);
+        let corner = Point::new(40.0, 0.0);
+        let has_node = fitted.segments().any(|s| (s.end() - corner).hypot() < 1e-9);
+        assert!(has_node, "{fitted:?}");
+        assert!(fitted.segments().count() <= 2 + 2);
+    }
+
+    #[test]
+    fn a_closed_loop_stays_closed() {
+        let pts: Vec<Point> = (0..40)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 40.0;
+                Point::new(50.0 + 30.0 * a.cos(), 50.0 + 30.0 * a.sin())
+            })
+            .collect();
+        let source = catmull_rom(&pts, true);
+        let (fitted, _) = refit(&source, &[], IMAGE_TOLERANCE);
+        assert!(matches!(
+            fitted.elements().last(),
+            Some(kurbo::PathEl::ClosePath)
+        ));
+        assert!(fitted.segments().count() <= 6);
+        assert!(distance_from(&fitted, &source) <= IMAGE_TOLERANCE + 0.05);
+    }
+
+    #[test]
+    fn the_profile_moves_with_the_arc_length() {
+        let source = catmull_rom(&arc_points(60.0, 60, 0.0), false);
+        // Thin at the start, full from the middle on, by arc length.
+        let profile: Vec<f32> = (0..=118).map(|k| (k as f32 / 59.0).min(1.0)).collect();
+        let (fitted, moved) = refit(&source, &profile, IMAGE_TOLERANCE);
+        assert!(fitted.segments().count() < source.segments().count());
+        assert_eq!(moved.len(), profile.len());
+        let segs = segments(&fitted);
+        let lengths = cumulative(&segs);
+        for (k, &v) in moved.iter().enumerate() {
+            let u = k as f64 / 118.0;
+            // On an arc sampled evenly, arc length is proportional to the
+            // old parameter, so the value is 2 × the length fraction, capped.
+            let fraction = length_at(&segs, &lengths, u) / total(&lengths);
+            let expected = (2.0 * fraction).min(1.0) as f32;
+            assert!((v - expected).abs() < 0.02, "{k}: {v} vs {expected}");
+        }
+    }
+}
