@@ -42,30 +42,36 @@ const TOUCH: f64 = 0.5;
 const ON_LINE: f64 = 1e-3;
 
 /// Spacing of the points the candidate search samples, in pixels.
-const SAMPLE_STEP: f64 = 0.5;
+const SAMPLE_STEP: f64 = 2.0;
 
 /// Carries every open end of `curves` that stops within [`REACH`] short of
 /// another curve onto it. `closed[k]` says that curve `k` is a loop (it has
 /// no ends); `movable[k]` false leaves curve k's ends where they are
 /// (it is still a target).
 pub fn close_junctions(curves: &mut [BezPath], closed: &[bool], movable: &[bool]) {
-    let grid = Grid::new(curves);
+    // Each curve's segments, kept up to date as ends move (an end's
+    // segment is replaced by one of the same kind, so indices hold).
+    let mut segs: Vec<Vec<PathSeg>> = curves.iter().map(|c| c.segments().collect()).collect();
+    let grid = Grid::new(&segs);
     for k in 0..curves.len() {
-        if closed[k] || !movable[k] || curves[k].segments().next().is_none() {
+        if closed[k] || !movable[k] || segs[k].is_empty() {
             continue;
         }
         for at_end in [false, true] {
-            trim_overshoot(curves, &grid, k, at_end);
+            if trim_overshoot(curves, &segs, &grid, k, at_end) {
+                segs[k] = curves[k].segments().collect();
+            }
             let Some((point, outward)) = end_of(&curves[k], at_end) else {
                 continue;
             };
-            let Some(target) = nearest_ahead(curves, &grid, k, point, outward) else {
+            let Some(target) = nearest_ahead(&segs, &grid, k, point, outward) else {
                 continue;
             };
             if end_chord(&curves[k], at_end) < MIN_KEPT.max((target - point).hypot()) {
                 continue;
             }
             move_end(&mut curves[k], at_end, target);
+            segs[k] = curves[k].segments().collect();
         }
     }
 }
@@ -75,10 +81,16 @@ pub fn close_junctions(curves: &mut [BezPath], closed: &[bool], movable: &[bool]
 /// the samples within [`TAIL`] of the end that come within [`TOUCH`] of
 /// one, nearest the end. Then the end lies on the line (a T-junction's
 /// stem stops on its bar instead of poking through).
-fn trim_overshoot(curves: &mut [BezPath], grid: &Grid, k: usize, at_end: bool) {
-    let segs: Vec<PathSeg> = curves[k].segments().collect();
-    let Some(&seg) = (if at_end { segs.last() } else { segs.first() }) else {
-        return;
+fn trim_overshoot(
+    curves: &mut [BezPath],
+    segs: &[Vec<PathSeg>],
+    grid: &Grid,
+    k: usize,
+    at_end: bool,
+) -> bool {
+    let own = &segs[k];
+    let Some(&seg) = (if at_end { own.last() } else { own.first() }) else {
+        return false;
     };
     let at = |i: usize| {
         let u = i as f64 / TAIL_SAMPLES as f64;
@@ -88,6 +100,12 @@ fn trim_overshoot(curves: &mut [BezPath], grid: &Grid, k: usize, at_end: bool) {
             u
         }
     };
+    // Every segment the tail could touch, found once for all its samples.
+    let candidates: Vec<(usize, usize)> = grid
+        .segments_within(seg.eval(at(0)), TAIL + REACH)
+        .into_iter()
+        .filter(|&(other, _)| other != k)
+        .collect();
     let mut previous = seg.eval(at(0));
     let mut travelled = 0.0;
     let mut best: Option<(f64, f64, Point)> = None;
@@ -99,7 +117,7 @@ fn trim_overshoot(curves: &mut [BezPath], grid: &Grid, k: usize, at_end: bool) {
         if travelled > TAIL {
             break;
         }
-        match nearest_other(curves, grid, k, p) {
+        match nearest_of(segs, &candidates, p) {
             Some((d, q)) if d < TOUCH && best.is_none_or(|b| d < b.0) => {
                 best = Some((d, t, q));
             }
@@ -110,7 +128,7 @@ fn trim_overshoot(curves: &mut [BezPath], grid: &Grid, k: usize, at_end: bool) {
         }
     }
     let Some((_, t, q)) = best else {
-        return;
+        return false;
     };
     let kept = if at_end {
         seg.subsegment(0.0..t)
@@ -120,22 +138,25 @@ fn trim_overshoot(curves: &mut [BezPath], grid: &Grid, k: usize, at_end: bool) {
     // A cut leaving a sliver of the end segment would leave the end
     // without a direction: the overshoot stays.
     if (kept.end() - kept.start()).hypot() < MIN_KEPT {
-        return;
+        return false;
     }
     let mut path = replace_end_segment(&curves[k], at_end, kept);
     move_end(&mut path, at_end, q);
     curves[k] = path;
+    true
 }
 
-/// The nearest point of a curve other than `own` within [`REACH`] of `p`,
-/// with its distance.
-fn nearest_other(curves: &[BezPath], grid: &Grid, own: usize, p: Point) -> Option<(f64, Point)> {
+/// The nearest point of the `candidates` (curve, segment) within
+/// [`REACH`] of `p`, with its distance.
+fn nearest_of(
+    segs: &[Vec<PathSeg>],
+    candidates: &[(usize, usize)],
+    p: Point,
+) -> Option<(f64, Point)> {
     let mut best: Option<(f64, Point)> = None;
-    for other in grid.curves_near(p) {
-        if other == own {
-            continue;
-        }
-        for seg in curves[other].segments() {
+    for &(other, s) in candidates {
+        let seg = segs[other][s];
+        if within_box(seg, p, REACH) {
             let near = seg.nearest(p, 1e-9);
             let d = near.distance_sq.sqrt();
             if d <= REACH && best.is_none_or(|b| d < b.0) {
@@ -240,18 +261,19 @@ fn derivative(seg: PathSeg, t: f64) -> Vec2 {
 /// The nearest point of a curve other than `own` within [`REACH`] of
 /// `point` and ahead of it along `outward`.
 fn nearest_ahead(
-    curves: &[BezPath],
+    segs: &[Vec<PathSeg>],
     grid: &Grid,
     own: usize,
     point: Point,
     outward: Vec2,
 ) -> Option<Point> {
     let mut best: Option<(f64, Point)> = None;
-    for other in grid.curves_near(point) {
-        if other == own {
+    for (other, s) in grid.segments_near(point) {
+        let seg = segs[other][s];
+        if other == own || !within_box(seg, point, REACH) {
             continue;
         }
-        for seg in curves[other].segments() {
+        {
             let near = seg.nearest(point, 1e-9);
             let distance = near.distance_sq.sqrt();
             if distance > REACH || best.is_some_and(|(d, _)| d <= distance) {
@@ -298,17 +320,40 @@ fn move_end(path: &mut BezPath, at_end: bool, target: Point) {
     }
 }
 
+/// Whether `p` lies within `r` of the box around a segment's control
+/// points (which holds the segment): a cheap test before `nearest`.
+fn within_box(seg: PathSeg, p: Point, r: f64) -> bool {
+    let (mut lo, mut hi) = (seg.start(), seg.start());
+    let mut grow = |q: Point| {
+        lo = Point::new(lo.x.min(q.x), lo.y.min(q.y));
+        hi = Point::new(hi.x.max(q.x), hi.y.max(q.y));
+    };
+    match seg {
+        PathSeg::Line(l) => grow(l.p1),
+        PathSeg::Quad(q) => {
+            grow(q.p1);
+            grow(q.p2);
+        }
+        PathSeg::Cubic(c) => {
+            grow(c.p1);
+            grow(c.p2);
+            grow(c.p3);
+        }
+    }
+    p.x >= lo.x - r && p.x <= hi.x + r && p.y >= lo.y - r && p.y <= hi.y + r
+}
+
 /// Which curves pass through each square cell of side [`REACH`], from
-/// points sampled every [`SAMPLE_STEP`] along them.
+/// points sampled every [`SAMPLE_STEP`] along them: (curve, segment).
 struct Grid {
-    cells: HashMap<(i64, i64), Vec<usize>>,
+    cells: HashMap<(i64, i64), Vec<(usize, usize)>>,
 }
 
 impl Grid {
-    fn new(curves: &[BezPath]) -> Self {
-        let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-        for (k, c) in curves.iter().enumerate() {
-            for seg in c.segments() {
+    fn new(segs: &[Vec<PathSeg>]) -> Self {
+        let mut cells: HashMap<(i64, i64), Vec<(usize, usize)>> = HashMap::new();
+        for (k, c) in segs.iter().enumerate() {
+            for (j, &seg) in c.iter().enumerate() {
                 let chord = (seg.end() - seg.start()).hypot();
                 let steps = ((chord.max(polygon_length(seg)) / SAMPLE_STEP).ceil() as usize)
                     .clamp(1, 100_000);
@@ -316,8 +361,8 @@ impl Grid {
                     let p = seg.eval(i as f64 / steps as f64);
                     let cell = cell_of(p);
                     let list = cells.entry(cell).or_default();
-                    if list.last() != Some(&k) {
-                        list.push(k);
+                    if list.last() != Some(&(k, j)) {
+                        list.push((k, j));
                     }
                 }
             }
@@ -325,13 +370,21 @@ impl Grid {
         Grid { cells }
     }
 
-    /// The curves with a sampled point in the 3×3 cells around `p`, each
-    /// once, in increasing order; ends move by at most [`REACH`], so a
-    /// curve within reach of `p` now is among them.
-    fn curves_near(&self, p: Point) -> Vec<usize> {
+    /// The segments with a sampled point in the 5×5 cells around `p`,
+    /// each once, in increasing order: a segment within [`REACH`] of `p`
+    /// now was within twice that when sampled (an end moves by at most
+    /// [`REACH`]), so it is among them.
+    fn segments_near(&self, p: Point) -> Vec<(usize, usize)> {
+        self.segments_within(p, REACH)
+    }
+
+    /// The segments with a sampled point within `r` + [`REACH`] of `p` (and
+    /// some a little farther), each once, in increasing order.
+    fn segments_within(&self, p: Point, r: f64) -> Vec<(usize, usize)> {
         let (cx, cy) = cell_of(p);
-        let mut found: Vec<usize> = (-1..=1)
-            .flat_map(|dy| (-1..=1).map(move |dx| (cx + dx, cy + dy)))
+        let span = (r / REACH).ceil() as i64 + 1;
+        let mut found: Vec<(usize, usize)> = (-span..=span)
+            .flat_map(|dy| (-span..=span).map(move |dx| (cx + dx, cy + dy)))
             .filter_map(|c| self.cells.get(&c))
             .flatten()
             .copied()

@@ -18,7 +18,7 @@
 //! the arc length.
 
 use super::fit_cubic::{fit_section, Sample};
-use kurbo::{BezPath, ParamCurve, ParamCurveArclen, ParamCurveDeriv, PathEl, PathSeg, Point, Vec2};
+use kurbo::{BezPath, ParamCurve, ParamCurveDeriv, PathEl, PathSeg, Point, Vec2};
 
 /// How far, in canvas pixels, a refitted image centre line may lie from
 /// the smoothed curve the pipeline produced: a sixth of the BSDS matching
@@ -35,9 +35,6 @@ pub const MESH_TOLERANCE: f64 = 0.1;
 /// is a corner, not a smooth join (about 1°): Catmull-Rom and B-spline
 /// joins of order ≥ 3 are C1, so only real corners exceed it.
 const CORNER_TAN: f64 = 0.017;
-
-/// Accuracy of the arc lengths that move a profile along, in pixels.
-const ARCLEN_ACCURACY: f64 = 1e-3;
 
 /// Spacing of the samples the fit is made to, at most, in pixels.
 const SAMPLE_STEP: f64 = 1.0;
@@ -177,20 +174,12 @@ pub fn refit(path: &BezPath, profile: &[f32], tolerance: f64) -> (BezPath, Vec<f
     if profile.len() < 2 {
         return (fitted, profile.to_vec());
     }
-    let old_lengths = cumulative(&old);
-    let new_lengths = cumulative(&new);
-    let (old_total, new_total) = (total(&old_lengths), total(&new_lengths));
+    let (old_arc, new_arc) = (ArcTable::new(&old), ArcTable::new(&new));
     let last = (profile.len() - 1) as f64;
     let moved = (0..profile.len())
         .map(|k| {
-            let u = k as f64 / last;
-            let fraction = if new_total > 0.0 {
-                length_at(&new, &new_lengths, u) / new_total
-            } else {
-                u
-            };
-            let u_old = parameter_at(&old, &old_lengths, fraction * old_total);
-            value_at(profile, u_old)
+            let fraction = new_arc.fraction_at(k as f64 / last);
+            value_at(profile, old_arc.parameter_at(fraction))
         })
         .collect();
     (fitted, moved)
@@ -201,46 +190,68 @@ fn segments(path: &BezPath) -> Vec<PathSeg> {
     path.segments().collect()
 }
 
-/// The arc length from the start to the end of each segment.
-fn cumulative(segs: &[PathSeg]) -> Vec<f64> {
-    segs.iter()
-        .scan(0.0, |sum, s| {
-            *sum += s.arclen(ARCLEN_ACCURACY);
-            Some(*sum)
-        })
-        .collect()
+/// Chords per segment of an [`ArcTable`]: a cubic's arc length from 8
+/// chords is within 0.1 % of the true one for the gentle segments of a
+/// centre line, far finer than a width profile needs.
+const CHORDS: usize = 8;
+
+/// The arc length along a path at [`CHORDS`] even steps of each segment's
+/// parameter, so that the curve parameter (uniform over segments) and the
+/// fraction of the length convert into each other by interpolation.
+struct ArcTable {
+    /// Cumulative chord length at curve parameter i / (segments · CHORDS).
+    lengths: Vec<f64>,
 }
 
-fn total(lengths: &[f64]) -> f64 {
-    lengths.last().copied().unwrap_or(0.0)
-}
+impl ArcTable {
+    fn new(segs: &[PathSeg]) -> Self {
+        let mut lengths = vec![0.0];
+        let mut sum = 0.0;
+        for seg in segs {
+            let mut previous = seg.start();
+            for j in 1..=CHORDS {
+                let p = seg.eval(j as f64 / CHORDS as f64);
+                sum += (p - previous).hypot();
+                previous = p;
+                lengths.push(sum);
+            }
+        }
+        ArcTable { lengths }
+    }
 
-/// The arc length at curve parameter `u` ∈ [0, 1], uniform over segments.
-fn length_at(segs: &[PathSeg], lengths: &[f64], u: f64) -> f64 {
-    let n = segs.len();
-    let x = (u.clamp(0.0, 1.0) * n as f64).min(n as f64 - 1e-12);
-    let k = x as usize;
-    let before = if k == 0 { 0.0 } else { lengths[k - 1] };
-    before
-        + segs[k]
-            .subsegment(0.0..x - k as f64)
-            .arclen(ARCLEN_ACCURACY)
-}
+    fn total(&self) -> f64 {
+        self.lengths.last().copied().unwrap_or(0.0)
+    }
 
-/// The curve parameter (uniform over segments, in [0, 1]) at arc length `s`.
-fn parameter_at(segs: &[PathSeg], lengths: &[f64], s: f64) -> f64 {
-    let n = segs.len();
-    let k = lengths.partition_point(|&l| l < s).min(n - 1);
-    let before = if k == 0 { 0.0 } else { lengths[k - 1] };
-    let own = lengths[k] - before;
-    let t = if own > 0.0 {
-        segs[k]
-            .inv_arclen((s - before).clamp(0.0, own), ARCLEN_ACCURACY)
-            .clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (k as f64 + t) / n as f64
+    /// The fraction of the length before curve parameter `u` ∈ [0, 1]
+    /// (`u` itself for a path of no length).
+    fn fraction_at(&self, u: f64) -> f64 {
+        let total = self.total();
+        if total <= 0.0 {
+            return u.clamp(0.0, 1.0);
+        }
+        let x = u.clamp(0.0, 1.0) * (self.lengths.len() - 1) as f64;
+        let i = (x as usize).min(self.lengths.len() - 2);
+        let t = x - i as f64;
+        (self.lengths[i] + (self.lengths[i + 1] - self.lengths[i]) * t) / total
+    }
+
+    /// The curve parameter where the fraction `f` of the length is reached.
+    fn parameter_at(&self, f: f64) -> f64 {
+        let total = self.total();
+        let steps = (self.lengths.len() - 1) as f64;
+        if total <= 0.0 {
+            return f.clamp(0.0, 1.0);
+        }
+        let s = f.clamp(0.0, 1.0) * total;
+        let i = self
+            .lengths
+            .partition_point(|&l| l < s)
+            .clamp(1, self.lengths.len() - 1);
+        let (a, b) = (self.lengths[i - 1], self.lengths[i]);
+        let t = if b > a { (s - a) / (b - a) } else { 0.0 };
+        ((i - 1) as f64 + t) / steps
+    }
 }
 
 /// The profile's value at parameter `u` ∈ [0, 1], linear between samples.
@@ -349,13 +360,12 @@ mod tests {
         let (fitted, moved) = refit(&source, &profile, IMAGE_TOLERANCE);
         assert!(fitted.segments().count() < source.segments().count());
         assert_eq!(moved.len(), profile.len());
-        let segs = segments(&fitted);
-        let lengths = cumulative(&segs);
+        let arc = ArcTable::new(&segments(&fitted));
         for (k, &v) in moved.iter().enumerate() {
             let u = k as f64 / 118.0;
             // On an arc sampled evenly, arc length is proportional to the
             // old parameter, so the value is 2 × the length fraction, capped.
-            let fraction = length_at(&segs, &lengths, u) / total(&lengths);
+            let fraction = arc.fraction_at(u);
             let expected = (2.0 * fraction).min(1.0) as f32;
             assert!((v - expected).abs() < 0.02, "{k}: {v} vs {expected}");
         }

@@ -36,6 +36,7 @@ pub mod orient;
 pub mod per_kind;
 pub mod prune;
 pub mod rng;
+pub mod sliver;
 pub mod smooth;
 pub mod soup;
 pub mod source;
@@ -659,6 +660,7 @@ pub fn render(
                         let toward_eye = *kind == LineKind::Boundary;
                         visibility::split_runs(c, &scene, opts.hidden, toward_eye)
                             .into_iter()
+                            .filter(|r| !sliver::is_sliver(r))
                             .map(move |r| (p, i, r))
                     })
                     .collect();
