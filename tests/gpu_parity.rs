@@ -54,6 +54,16 @@ fn luminance(path: &std::path::Path) -> (Vec<f32>, usize, usize) {
     (load::luminance(&img), w, h)
 }
 
+/// The luminance of `fixtures/images/text.png` and its size.
+fn text_luminance() -> (Vec<f32>, usize, usize) {
+    luminance(
+        &fixtures()
+            .into_iter()
+            .find(|p| p.ends_with("text.png"))
+            .unwrap(),
+    )
+}
+
 /// The largest absolute difference of two fields and where it is.
 fn worst(a: &[f32], b: &[f32]) -> (f32, usize) {
     assert_eq!(a.len(), b.len());
@@ -174,12 +184,7 @@ fn gpu_fields_and_ridges_match_the_cpu_on_every_fixture() {
 #[test]
 fn other_kernels_match_too() {
     let Some(gpu) = gpu() else { return };
-    let (lum, w, h) = luminance(
-        &fixtures()
-            .into_iter()
-            .find(|p| p.ends_with("text.png"))
-            .unwrap(),
-    );
+    let (lum, w, h) = text_luminance();
     for (small, large) in [(2.0, 2.0), (1.5, 4.5), (4.0, 11.0)] {
         let params = FieldParams {
             small_kernel: small,
@@ -425,12 +430,7 @@ fn guidance_on_the_gpu_equals_guidance_on_the_cpu() {
 #[test]
 fn a_frame_dispatched_again_gives_the_same_bits() {
     let Some(gpu) = gpu() else { return };
-    let (lum, w, h) = luminance(
-        &fixtures()
-            .into_iter()
-            .find(|p| p.ends_with("text.png"))
-            .unwrap(),
-    );
+    let (lum, w, h) = text_luminance();
     let params = FieldParams::default();
     let mut frame = gpu.frame(w, h, &params).unwrap();
     gpu.upload(&mut frame, &Planes::from(lum), None, 0.0)
@@ -470,12 +470,7 @@ fn images_over_the_limits_are_errors_not_panics() {
 #[test]
 fn frames_from_eight_threads_read_back_the_same_bits() {
     let Some(gpu) = gpu() else { return };
-    let (lum, w, h) = luminance(
-        &fixtures()
-            .into_iter()
-            .find(|p| p.ends_with("text.png"))
-            .unwrap(),
-    );
+    let (lum, w, h) = text_luminance();
     // A 64×64 corner keeps 400 frames quick on a software adapter.
     let side = 64.min(w).min(h);
     let crop: Vec<f32> = (0..side * side)

@@ -12,9 +12,8 @@
 //! where it was. Ends are handled in order, each against the curves as
 //! they stand, so the result does not depend on the thread count.
 
-use kurbo::{
-    BezPath, ParamCurve, ParamCurveDeriv, ParamCurveNearest, PathEl, PathSeg, Point, Vec2,
-};
+use super::segment::{derivative_or_chord, polygon_length};
+use kurbo::{BezPath, ParamCurve, ParamCurveNearest, PathEl, PathSeg, Point, Vec2};
 use std::collections::HashMap;
 
 /// How far, in canvas pixels, an end is carried to meet another line.
@@ -235,27 +234,12 @@ fn end_of(path: &BezPath, at_end: bool) -> Option<(Point, Vec2)> {
         path.segments().next()?
     };
     let (point, tangent) = if at_end {
-        (seg.end(), derivative(seg, 1.0))
+        (seg.end(), derivative_or_chord(seg, 1.0))
     } else {
-        (seg.start(), -derivative(seg, 0.0))
+        (seg.start(), -derivative_or_chord(seg, 0.0))
     };
     let len = tangent.hypot();
     (len > 1e-12).then(|| (point, tangent / len))
-}
-
-/// The derivative of a segment at `t`, falling back to the chord where a
-/// cubic's handle sits on its end point.
-fn derivative(seg: PathSeg, t: f64) -> Vec2 {
-    let d = match seg {
-        PathSeg::Line(l) => l.deriv().eval(t).to_vec2(),
-        PathSeg::Quad(q) => q.deriv().eval(t).to_vec2(),
-        PathSeg::Cubic(c) => c.deriv().eval(t).to_vec2(),
-    };
-    if d.hypot() > 1e-9 {
-        d
-    } else {
-        seg.end() - seg.start()
-    }
 }
 
 /// The nearest point of a curve other than `own` within [`REACH`] of
@@ -397,15 +381,6 @@ impl Grid {
 
 fn cell_of(p: Point) -> (i64, i64) {
     ((p.x / REACH).floor() as i64, (p.y / REACH).floor() as i64)
-}
-
-/// The length of a segment's control polygon, at least its arc length.
-fn polygon_length(seg: PathSeg) -> f64 {
-    match seg {
-        PathSeg::Line(l) => (l.p1 - l.p0).hypot(),
-        PathSeg::Quad(q) => (q.p1 - q.p0).hypot() + (q.p2 - q.p1).hypot(),
-        PathSeg::Cubic(c) => (c.p1 - c.p0).hypot() + (c.p2 - c.p1).hypot() + (c.p3 - c.p2).hypot(),
-    }
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ mod fit_cubic;
 pub mod junction;
 pub mod refit;
 pub mod sampling;
+mod segment;
 
 pub use bspline::uniform_bspline;
 pub use catmull_rom::catmull_rom;

@@ -18,7 +18,8 @@
 //! the arc length.
 
 use super::fit_cubic::{fit_section, Sample};
-use kurbo::{BezPath, ParamCurve, ParamCurveDeriv, PathEl, PathSeg, Point, Vec2};
+use super::segment::{derivative_or_chord, polygon_length};
+use kurbo::{BezPath, ParamCurve, PathEl, PathSeg, Point, Vec2};
 
 /// How far, in canvas pixels, a refitted image centre line may lie from
 /// the smoothed curve the pipeline produced: a sixth of the BSDS matching
@@ -71,7 +72,7 @@ pub fn fewest_cubics(path: &BezPath, accuracy: f64) -> BezPath {
                     continue;
                 };
                 last_end = Some(seg.end());
-                if polygon(seg) < 1e-12 {
+                if polygon_length(seg) < 1e-12 {
                     continue;
                 }
                 let (t0, t1) = end_tangents(seg);
@@ -104,39 +105,18 @@ fn segment(start: Point, el: PathEl) -> Option<PathSeg> {
 /// handle sits on its end point).
 fn end_tangents(seg: PathSeg) -> (Vec2, Vec2) {
     (
-        unit_or_chord(seg, derivative(seg, 0.0)),
-        unit_or_chord(seg, derivative(seg, 1.0)),
+        unit(derivative_or_chord(seg, 0.0)),
+        unit(derivative_or_chord(seg, 1.0)),
     )
 }
 
-fn unit_or_chord(seg: PathSeg, d: Vec2) -> Vec2 {
-    let v = if d.hypot() > 1e-9 {
-        d
-    } else {
-        seg.end() - seg.start()
-    };
+/// `v` as a unit vector (along x where it has no length).
+fn unit(v: Vec2) -> Vec2 {
     let len = v.hypot();
     if len > 0.0 {
         v / len
     } else {
         Vec2::new(1.0, 0.0)
-    }
-}
-
-fn derivative(seg: PathSeg, t: f64) -> Vec2 {
-    match seg {
-        PathSeg::Line(l) => l.p1 - l.p0,
-        PathSeg::Quad(q) => q.deriv().eval(t).to_vec2(),
-        PathSeg::Cubic(c) => c.deriv().eval(t).to_vec2(),
-    }
-}
-
-/// The length of a segment's control polygon (at least its arc length).
-fn polygon(seg: PathSeg) -> f64 {
-    match seg {
-        PathSeg::Line(l) => (l.p1 - l.p0).hypot(),
-        PathSeg::Quad(q) => (q.p1 - q.p0).hypot() + (q.p2 - q.p1).hypot(),
-        PathSeg::Cubic(c) => (c.p1 - c.p0).hypot() + (c.p2 - c.p1).hypot() + (c.p3 - c.p2).hypot(),
     }
 }
 
@@ -146,13 +126,13 @@ fn polygon(seg: PathSeg) -> f64 {
 fn samples(section: &[PathSeg]) -> Vec<Sample> {
     let mut out = Vec::new();
     for (k, &seg) in section.iter().enumerate() {
-        let steps = ((polygon(seg) / SAMPLE_STEP).ceil() as usize).clamp(1, 4096);
+        let steps = ((polygon_length(seg) / SAMPLE_STEP).ceil() as usize).clamp(1, 4096);
         let first = if k == 0 { 0 } else { 1 };
         for i in first..=steps {
             let t = i as f64 / steps as f64;
             out.push(Sample {
                 point: seg.eval(t),
-                tangent: unit_or_chord(seg, derivative(seg, t)),
+                tangent: unit(derivative_or_chord(seg, t)),
             });
         }
     }
