@@ -45,28 +45,30 @@ const SAMPLE_STEP: f64 = 2.0;
 
 /// Carries every open end of `curves` that stops within [`REACH`] short of
 /// another curve onto it. `closed[k]` says that curve `k` is a loop (it has
-/// no ends); `movable[k]` false leaves curve k's ends where they are
-/// (it is still a target).
-pub fn close_junctions(curves: &mut [BezPath], closed: &[bool], movable: &[bool]) {
+/// no ends; it is still a target).
+pub fn close_junctions(curves: &mut [BezPath], closed: &[bool]) {
     // Each curve's segments, kept up to date as ends move (an end's
     // segment is replaced by one of the same kind, so indices hold).
     let mut segs: Vec<Vec<PathSeg>> = curves.iter().map(|c| c.segments().collect()).collect();
     let grid = Grid::new(&segs);
     for k in 0..curves.len() {
-        if closed[k] || !movable[k] || segs[k].is_empty() {
+        if closed[k] || segs[k].is_empty() {
             continue;
         }
         for at_end in [false, true] {
             if trim_overshoot(curves, &segs, &grid, k, at_end) {
                 segs[k] = curves[k].segments().collect();
             }
-            let Some((point, outward)) = end_of(&curves[k], at_end) else {
+            let Some(end) = end_segment(&segs[k], at_end) else {
+                continue;
+            };
+            let Some((point, outward)) = end_of(end, at_end) else {
                 continue;
             };
             let Some(target) = nearest_ahead(&segs, &grid, k, point, outward) else {
                 continue;
             };
-            if end_chord(&curves[k], at_end) < MIN_KEPT.max((target - point).hypot()) {
+            if chord(end) < MIN_KEPT.max((target - point).hypot()) {
                 continue;
             }
             move_end(&mut curves[k], at_end, target);
@@ -87,8 +89,7 @@ fn trim_overshoot(
     k: usize,
     at_end: bool,
 ) -> bool {
-    let own = &segs[k];
-    let Some(&seg) = (if at_end { own.last() } else { own.first() }) else {
+    let Some(seg) = end_segment(&segs[k], at_end) else {
         return false;
     };
     let at = |i: usize| {
@@ -136,7 +137,7 @@ fn trim_overshoot(
     };
     // A cut leaving a sliver of the end segment would leave the end
     // without a direction: the overshoot stays.
-    if (kept.end() - kept.start()).hypot() < MIN_KEPT {
+    if chord(kept) < MIN_KEPT {
         return false;
     }
     let mut path = replace_end_segment(&curves[k], at_end, kept);
@@ -209,30 +210,30 @@ pub fn close_stroke_junctions(strokes: &mut [crate::Stroke]) {
             .map(|&k| std::mem::take(&mut strokes[k].curve))
             .collect();
         let closed: Vec<bool> = members.iter().map(|&k| strokes[k].closed).collect();
-        close_junctions(&mut curves, &closed, &vec![true; members.len()]);
+        close_junctions(&mut curves, &closed);
         for (&k, c) in members.iter().zip(curves) {
             strokes[k].curve = c;
         }
     }
 }
 
-/// The chord of the end segment at one end of `path`.
-fn end_chord(path: &BezPath, at_end: bool) -> f64 {
-    let seg = if at_end {
-        path.segments().last()
+/// The last (or first) of a curve's segments.
+fn end_segment(segs: &[PathSeg], at_end: bool) -> Option<PathSeg> {
+    if at_end {
+        segs.last().copied()
     } else {
-        path.segments().next()
-    };
-    seg.map_or(0.0, |s| (s.end() - s.start()).hypot())
+        segs.first().copied()
+    }
 }
 
-/// An end of `path`: its point and outward unit tangent.
-fn end_of(path: &BezPath, at_end: bool) -> Option<(Point, Vec2)> {
-    let seg = if at_end {
-        path.segments().last()?
-    } else {
-        path.segments().next()?
-    };
+/// The distance between a segment's end points.
+fn chord(seg: PathSeg) -> f64 {
+    (seg.end() - seg.start()).hypot()
+}
+
+/// The end of a curve that its end segment `seg` makes: its point and
+/// outward unit tangent.
+fn end_of(seg: PathSeg, at_end: bool) -> Option<(Point, Vec2)> {
     let (point, tangent) = if at_end {
         (seg.end(), derivative_or_chord(seg, 1.0))
     } else {
@@ -257,19 +258,17 @@ fn nearest_ahead(
         if other == own || !within_box(seg, point, REACH) {
             continue;
         }
-        {
-            let near = seg.nearest(point, 1e-9);
-            let distance = near.distance_sq.sqrt();
-            if distance > REACH || best.is_some_and(|(d, _)| d <= distance) {
-                continue;
-            }
-            let q = seg.eval(near.t);
-            let to = q - point;
-            if distance > ON_LINE && to.dot(outward) < AHEAD_COS * distance {
-                continue;
-            }
-            best = Some((distance, q));
+        let near = seg.nearest(point, 1e-9);
+        let distance = near.distance_sq.sqrt();
+        if distance > REACH || best.is_some_and(|(d, _)| d <= distance) {
+            continue;
         }
+        let q = seg.eval(near.t);
+        let to = q - point;
+        if distance > ON_LINE && to.dot(outward) < AHEAD_COS * distance {
+            continue;
+        }
+        best = Some((distance, q));
     }
     best.filter(|&(d, _)| d > ON_LINE).map(|(_, q)| q)
 }
@@ -412,7 +411,7 @@ mod tests {
             line((0.0, 10.0), (60.0, 10.0)),
             line((30.0, 40.0), (30.2, 12.5)),
         ];
-        close_junctions(&mut curves, &[false; 2], &[true; 2]);
+        close_junctions(&mut curves, &[false; 2]);
         let (_, stem_end) = ends(&curves[1]);
         assert!((stem_end.y - 10.0).abs() < 1e-6, "{stem_end:?}");
         assert!((stem_end.x - 30.2).abs() < 1e-6, "{stem_end:?}");
@@ -432,7 +431,7 @@ mod tests {
             line((0.0, 10.0), (60.0, 10.0)),
             line((30.0, 40.0), (30.0, 7.0)),
         ];
-        close_junctions(&mut curves, &[false; 2], &[true; 2]);
+        close_junctions(&mut curves, &[false; 2]);
         let (start, end) = ends(&curves[1]);
         assert_eq!(start, Point::new(30.0, 40.0));
         assert!((end - Point::new(30.0, 10.0)).hypot() < 1e-6, "{end:?}");
@@ -444,7 +443,7 @@ mod tests {
             line((0.0, 0.0), (30.0, 0.0)),
             line((32.5, 2.0), (32.5, 40.0)),
         ];
-        close_junctions(&mut curves, &[false; 2], &[true; 2]);
+        close_junctions(&mut curves, &[false; 2]);
         let (_, a_end) = ends(&curves[0]);
         let (b_start, _) = ends(&curves[1]);
         assert!((a_end - b_start).hypot() < 1e-6, "{a_end:?} {b_start:?}");
@@ -458,19 +457,16 @@ mod tests {
         let b = line((5.0, 2.0), (35.0, 2.0));
         let far = line((0.0, 20.0), (10.0, 20.0));
         let mut curves = vec![a.clone(), b.clone(), far.clone()];
-        close_junctions(&mut curves, &[false; 3], &[true; 3]);
+        close_junctions(&mut curves, &[false; 3]);
         assert_eq!(curves, vec![a, b, far]);
     }
 
     #[test]
-    fn closed_and_unmovable_curves_keep_their_ends() {
+    fn closed_curves_keep_their_ends() {
         let bar = line((0.0, 10.0), (60.0, 10.0));
         let stem = line((30.0, 40.0), (30.0, 12.0));
-        let mut curves = vec![bar.clone(), stem.clone()];
-        close_junctions(&mut curves, &[false, false], &[true, false]);
-        assert_eq!(curves[1], stem);
         let mut curves = vec![bar, stem.clone()];
-        close_junctions(&mut curves, &[false, true], &[true, true]);
+        close_junctions(&mut curves, &[false, true]);
         assert_eq!(curves[1], stem);
     }
 }
