@@ -117,7 +117,8 @@ fn trim_overshoot(
         if travelled > TAIL {
             break;
         }
-        match nearest_of(segs, &candidates, p) {
+        // Only a touch counts, so only segments within TOUCH are measured.
+        match nearest_of(segs, &candidates, p, TOUCH) {
             Some((d, q)) if d < TOUCH && best.is_none_or(|b| d < b.0) => {
                 best = Some((d, t, q));
             }
@@ -147,19 +148,20 @@ fn trim_overshoot(
 }
 
 /// The nearest point of the `candidates` (curve, segment) within
-/// [`REACH`] of `p`, with its distance.
+/// `radius` of `p`, with its distance.
 fn nearest_of(
     segs: &[Vec<PathSeg>],
     candidates: &[(usize, usize)],
     p: Point,
+    radius: f64,
 ) -> Option<(f64, Point)> {
     let mut best: Option<(f64, Point)> = None;
     for &(other, s) in candidates {
         let seg = segs[other][s];
-        if within_box(seg, p, REACH) {
+        if within_box(seg, p, radius) {
             let near = seg.nearest(p, 1e-9);
             let d = near.distance_sq.sqrt();
-            if d <= REACH && best.is_none_or(|b| d < b.0) {
+            if d <= radius && best.is_none_or(|b| d < b.0) {
                 best = Some((d, seg.eval(near.t)));
             }
         }
